@@ -1,0 +1,137 @@
+//! Exact-predicate Delaunay triangulations in 2D (with constrained edges) and 3D.
+//!
+//! finer's joint cover stands on these triangulations, so the design question every reader asks —
+//! *why not a floating-point triangulator with a tolerance?* — has one answer: a decomposition
+//! whose regions flicker with rounding cannot give stable path classes. Every decision here is
+//! made by an exact predicate ([`predicates`]), and every tie (cocircular or cospherical points,
+//! integer grids) is broken by symbolic perturbation, so the output is the unique perturbed
+//! Delaunay triangulation of the point set: the same for any input order, on every run, and the
+//! same whether built in one go or updated incrementally.
+//!
+//! * [`delaunay_2d`] and [`delaunay_3d`] triangulate point sets; [`constrained_delaunay_2d`]
+//!   also forces segments to be edges, splitting segments where they cross or pass through points.
+//! * Results are plain arrays of indices into the input ([`Triangulation2::triangles`],
+//!   [`Triangulation3::tetrahedra`]), with neighbours, a vertex-to-simplex map, the convex hull,
+//!   point location by walking from a hint, and an invariant checker (`validate`).
+//! * Duplicated input points are merged; [`Triangulation2::representative`] maps every input index
+//!   to the index of the point that stands for it.
+//!
+//! Insertion is Bowyer–Watson in a biased randomized insertion order along a Hilbert curve
+//! ([`order`]); see `docs/triangulate.md` in the repository for the data structures.
+//!
+//! # Example
+//!
+//! ```
+//! use finer_triangulate::delaunay_2d;
+//!
+//! let points = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+//! let t = delaunay_2d(&points)?;
+//! assert_eq!(t.triangles().len(), 2);
+//! assert_eq!(t.hull().len(), 4);
+//! # Ok::<(), finer_triangulate::Error>(())
+//! ```
+#![deny(missing_docs)]
+
+pub mod exact;
+mod mesh2;
+pub mod order;
+pub mod predicates;
+mod tri2;
+
+pub use tri2::{Location2, NO_NEIGHBOR, Triangulation2, ValidationError, delaunay_2d};
+
+/// Why a triangulation could not be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A coordinate is NaN or infinite.
+    #[error("point {index}: coordinate {axis} is {value}, which is not a finite number")]
+    NonFinite {
+        /// Index of the point in the input.
+        index: usize,
+        /// Which coordinate (0 = x, 1 = y, 2 = z).
+        axis: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// A coordinate is outside the range the exact predicates support.
+    #[error(
+        "point {index}: coordinate {axis} is {value}, outside the supported range \
+         (zero, or a magnitude between 2^-140 and 2^140)"
+    )]
+    OutOfRange {
+        /// Index of the point in the input.
+        index: usize,
+        /// Which coordinate (0 = x, 1 = y, 2 = z).
+        axis: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// Fewer distinct points than a simplex needs.
+    #[error("only {distinct} distinct points; a {dim}D triangulation needs at least {needed}")]
+    TooFewPoints {
+        /// Number of distinct input points.
+        distinct: usize,
+        /// Dimension asked for.
+        dim: usize,
+        /// Points needed (3 in 2D, 4 in 3D).
+        needed: usize,
+    },
+    /// All points lie on a line (2D) or plane (3D).
+    #[error("all {distinct} distinct points lie on a {what}; a {dim}D triangulation needs them to span {dim}D")]
+    Degenerate {
+        /// Number of distinct input points.
+        distinct: usize,
+        /// Dimension asked for.
+        dim: usize,
+        /// "line" or "plane".
+        what: &'static str,
+    },
+    /// More points than 32-bit indices can address.
+    #[error("{count} points is more than the supported maximum of {max}")]
+    TooManyPoints {
+        /// Number of points given.
+        count: usize,
+        /// The maximum.
+        max: usize,
+    },
+    /// A constraint segment refers to a missing point or joins a point to itself.
+    #[error("constraint {index} ({a}, {b}): {problem}")]
+    BadConstraint {
+        /// Index of the segment in the input.
+        index: usize,
+        /// First end point index.
+        a: u32,
+        /// Second end point index.
+        b: u32,
+        /// What is wrong.
+        problem: &'static str,
+    },
+}
+
+/// Largest number of input points (indices are `u32`, with a few values reserved).
+pub const MAX_POINTS: usize = (u32::MAX - 16) as usize;
+
+/// Checks every coordinate of every point; the first problem found is returned.
+pub(crate) fn check_points<const D: usize>(points: &[[f64; D]]) -> Result<(), Error> {
+    if points.len() > MAX_POINTS {
+        return Err(Error::TooManyPoints {
+            count: points.len(),
+            max: MAX_POINTS,
+        });
+    }
+    for (index, p) in points.iter().enumerate() {
+        for (axis, &value) in p.iter().enumerate() {
+            match predicates::check_coordinate(value) {
+                Ok(()) => {}
+                Err(predicates::CoordinateProblem::NotFinite) => {
+                    return Err(Error::NonFinite { index, axis, value });
+                }
+                Err(predicates::CoordinateProblem::OutOfRange) => {
+                    return Err(Error::OutOfRange { index, axis, value });
+                }
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,264 @@
+//! Spatially coherent insertion order: a biased randomized insertion order (BRIO) whose rounds are
+//! sorted along a Hilbert curve.
+//!
+//! Incremental Delaunay insertion costs the walk from the previous point to the new one plus the
+//! size of the new point's conflict region. A Hilbert order makes walks short; randomization keeps
+//! conflict regions small in expectation (Amenta, Choi and Rote, "Incremental constructions con
+//! BRIO", 2003). We use the multiscale variant of CGAL's `spatial_sort`: shuffle deterministically,
+//! then Hilbert-sort the last three quarters and recurse on the first quarter.
+//!
+//! The order depends only on the points and a fixed seed, so builds are reproducible.
+
+use rayon::prelude::*;
+
+/// Fraction of a round that is recursed on (the rest is sorted along the curve).
+const RATIO: f64 = 0.25;
+/// Below this many points a round is sorted in one piece.
+const THRESHOLD: usize = 64;
+/// Inputs smaller than this are sorted on one thread.
+const PARALLEL_THRESHOLD: usize = 1 << 15;
+
+/// SplitMix64: a tiny, well-mixed deterministic generator for the shuffle.
+#[derive(Debug, Clone)]
+pub(crate) struct SplitMix64(u64);
+
+impl SplitMix64 {
+    pub(crate) fn new(seed: u64) -> Self {
+        Self(seed)
+    }
+
+    pub(crate) fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in `0..n` (n > 0), by Lemire's multiply-shift.
+    pub(crate) fn below(&mut self, n: usize) -> usize {
+        ((self.next_u64() as u128 * n as u128) >> 64) as usize
+    }
+}
+
+/// Position on the 2D Hilbert curve of order 32 of the cell `(x, y)`.
+fn hilbert_2d(mut x: u32, mut y: u32) -> u64 {
+    let mut d: u64 = 0;
+    let mut s: u32 = 1 << 31;
+    while s > 0 {
+        let rx = u32::from(x & s != 0);
+        let ry = u32::from(y & s != 0);
+        d += u64::from(s) * u64::from(s) * u64::from((3 * rx) ^ ry);
+        // Rotate the quadrant so the curve stays continuous.
+        if ry == 0 {
+            if rx == 1 {
+                x = !x;
+                y = !y;
+            }
+            std::mem::swap(&mut x, &mut y);
+        }
+        s >>= 1;
+    }
+    d
+}
+
+/// Position on the 3D Hilbert curve of order 21 of the cell `c` (Skilling's transpose method,
+/// "Programming the Hilbert curve", 2004).
+fn hilbert_3d(mut c: [u32; 3]) -> u64 {
+    const BITS: u32 = 21;
+    let m: u32 = 1 << (BITS - 1);
+    // Inverse undo of excess work.
+    let mut q = m;
+    while q > 1 {
+        let p = q - 1;
+        for i in 0..3 {
+            if c[i] & q != 0 {
+                c[0] ^= p;
+            } else {
+                let t = (c[0] ^ c[i]) & p;
+                c[0] ^= t;
+                c[i] ^= t;
+            }
+        }
+        q >>= 1;
+    }
+    // Gray encode.
+    for i in 1..3 {
+        c[i] ^= c[i - 1];
+    }
+    let mut t = 0;
+    let mut q = m;
+    while q > 1 {
+        if c[2] & q != 0 {
+            t ^= q - 1;
+        }
+        q >>= 1;
+    }
+    for v in &mut c {
+        *v ^= t;
+    }
+    // Interleave the transposed bits, most significant first.
+    let mut key: u64 = 0;
+    for b in (0..BITS).rev() {
+        for v in &c {
+            key = (key << 1) | u64::from((v >> b) & 1);
+        }
+    }
+    key
+}
+
+fn quantizer(lo: f64, hi: f64, levels: f64) -> impl Fn(f64) -> u32 {
+    let span = hi - lo;
+    let scale = if span > 0.0 && span.is_finite() {
+        (levels - 1.0) / span
+    } else {
+        0.0
+    };
+    move |x: f64| {
+        let q = ((x - lo) * scale).floor();
+        q.clamp(0.0, levels - 1.0) as u32
+    }
+}
+
+/// Hilbert keys of `points` relative to their bounding box.
+pub(crate) fn hilbert_keys_2d(points: &[[f64; 2]]) -> Vec<u64> {
+    let (lo, hi) = bounding_box(points);
+    let qx = quantizer(lo[0], hi[0], 4_294_967_296.0);
+    let qy = quantizer(lo[1], hi[1], 4_294_967_296.0);
+    let key = |p: &[f64; 2]| hilbert_2d(qx(p[0]), qy(p[1]));
+    if points.len() >= PARALLEL_THRESHOLD {
+        points.par_iter().map(key).collect()
+    } else {
+        points.iter().map(key).collect()
+    }
+}
+
+/// Hilbert keys of `points` relative to their bounding box.
+pub(crate) fn hilbert_keys_3d(points: &[[f64; 3]]) -> Vec<u64> {
+    let (lo, hi) = bounding_box(points);
+    let levels = f64::from(1u32 << 21);
+    let q: [_; 3] = std::array::from_fn(|k| quantizer(lo[k], hi[k], levels));
+    let key = |p: &[f64; 3]| hilbert_3d([q[0](p[0]), q[1](p[1]), q[2](p[2])]);
+    if points.len() >= PARALLEL_THRESHOLD {
+        points.par_iter().map(key).collect()
+    } else {
+        points.iter().map(key).collect()
+    }
+}
+
+/// Axis-aligned bounding box `(min, max)` of a non-empty point slice (zeros when empty).
+pub fn bounding_box<const D: usize>(points: &[[f64; D]]) -> ([f64; D], [f64; D]) {
+    let Some(first) = points.first() else {
+        return ([0.0; D], [0.0; D]);
+    };
+    let mut lo = *first;
+    let mut hi = *first;
+    for p in points {
+        for k in 0..D {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    (lo, hi)
+}
+
+/// Orders `0..keys.len()` as BRIO rounds, each sorted by key.
+pub(crate) fn brio_order(keys: &[u64], seed: u64) -> Vec<u32> {
+    let n = keys.len();
+    let mut items: Vec<(u64, u32)> = (0..n as u32).map(|i| (keys[i as usize], i)).collect();
+    let mut rng = SplitMix64::new(seed ^ (n as u64).wrapping_mul(0x2545_f491_4f6c_dd1d));
+    for i in (1..n).rev() {
+        let j = rng.below(i + 1);
+        items.swap(i, j);
+    }
+    multiscale_sort(&mut items);
+    items.into_iter().map(|(_, i)| i).collect()
+}
+
+fn multiscale_sort(items: &mut [(u64, u32)]) {
+    let mut end = items.len();
+    // Iterate instead of recursing: sort the tail of each round, then shrink to its head.
+    while end > 0 {
+        let round = &mut items[..end];
+        let head = if end <= THRESHOLD {
+            0
+        } else {
+            (end as f64 * RATIO) as usize
+        };
+        let tail = &mut round[head..];
+        if tail.len() >= PARALLEL_THRESHOLD {
+            tail.par_sort_unstable();
+        } else {
+            tail.sort_unstable();
+        }
+        end = head;
+    }
+}
+
+/// The insertion order finer uses for a 2D point set: BRIO rounds along a Hilbert curve.
+pub fn insertion_order_2d(points: &[[f64; 2]]) -> Vec<u32> {
+    brio_order(&hilbert_keys_2d(points), 0x5eed_2d)
+}
+
+/// The insertion order finer uses for a 3D point set: BRIO rounds along a Hilbert curve.
+pub fn insertion_order_3d(points: &[[f64; 3]]) -> Vec<u32> {
+    brio_order(&hilbert_keys_3d(points), 0x5eed_3d)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hilbert_2d_is_a_bijection_with_unit_steps_on_a_small_grid() {
+        // The top bits of a 32-bit-per-axis curve restricted to a 4×4 corner visit cells in curve
+        // order; check adjacency of consecutive cells on an 8×8 grid of scaled coordinates.
+        let n = 8u32;
+        let shift = 32 - 3;
+        let mut cells: Vec<(u64, u32, u32)> = (0..n)
+            .flat_map(|x| (0..n).map(move |y| (hilbert_2d(x << shift, y << shift), x, y)))
+            .collect();
+        cells.sort_unstable();
+        for w in cells.windows(2) {
+            let dx = w[0].1.abs_diff(w[1].1);
+            let dy = w[0].2.abs_diff(w[1].2);
+            assert_eq!(dx + dy, 1, "{w:?}");
+        }
+    }
+
+    #[test]
+    fn hilbert_3d_has_unit_steps_on_a_small_grid() {
+        let n = 4u32;
+        let shift = 21 - 2;
+        let mut cells = Vec::new();
+        for x in 0..n {
+            for y in 0..n {
+                for z in 0..n {
+                    cells.push((hilbert_3d([x << shift, y << shift, z << shift]), [x, y, z]));
+                }
+            }
+        }
+        cells.sort_unstable();
+        for w in cells.windows(2) {
+            let d: u32 = (0..3).map(|k| w[0].1[k].abs_diff(w[1].1[k])).sum();
+            assert_eq!(d, 1, "{w:?}");
+        }
+        let mut keys: Vec<u64> = cells.iter().map(|c| c.0).collect();
+        keys.dedup();
+        assert_eq!(keys.len(), 64);
+    }
+
+    #[test]
+    fn order_is_a_deterministic_permutation() {
+        let mut rng = SplitMix64::new(1);
+        let pts: Vec<[f64; 2]> = (0..5000)
+            .map(|_| [rng.next_u64() as f64, rng.next_u64() as f64])
+            .collect();
+        let a = insertion_order_2d(&pts);
+        let b = insertion_order_2d(&pts);
+        assert_eq!(a, b);
+        let mut sorted = a.clone();
+        sorted.sort_unstable();
+        assert!(sorted.iter().enumerate().all(|(i, &v)| i as u32 == v));
+    }
+}

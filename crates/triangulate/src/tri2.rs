@@ -1,0 +1,525 @@
+//! The finished 2D triangulation: compact arrays, point location and the invariant checker.
+
+use num_bigint::BigInt;
+use num_traits::Zero;
+
+use crate::Error;
+use crate::mesh2::{Inserted, Mesh2, next, prev};
+use crate::order::insertion_order_2d;
+use crate::predicates::{incircle_sos, orient2d};
+
+/// Marks a missing neighbour (across a convex-hull edge).
+pub const NO_NEIGHBOR: u32 = u32::MAX;
+
+/// A Delaunay (or constrained Delaunay) triangulation of a 2D point set.
+///
+/// Triangles are counter-clockwise triples of point indices. Edge `k` of triangle `t` is the edge
+/// opposite its vertex `k`, and `neighbors()[t][k]` is the triangle across it, or
+/// [`NO_NEIGHBOR`] on the convex hull:
+///
+/// ```text
+///            v2
+///           /  \
+///      e1  /    \  e0        e0 = (v1, v2), e1 = (v2, v0), e2 = (v0, v1)
+///         /  t   \
+///       v0 ------ v1
+///            e2
+/// ```
+#[derive(Debug, Clone)]
+pub struct Triangulation2 {
+    pub(crate) points: Vec<[f64; 2]>,
+    pub(crate) representative: Vec<u32>,
+    pub(crate) triangles: Vec<[u32; 3]>,
+    pub(crate) neighbors: Vec<[u32; 3]>,
+    pub(crate) vertex_triangle: Vec<u32>,
+    pub(crate) hull: Vec<u32>,
+    pub(crate) constrained: Vec<u8>,
+}
+
+/// Where a point lies relative to a [`Triangulation2`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Location2 {
+    /// Strictly inside a triangle.
+    Triangle(u32),
+    /// On the relative interior of edge `edge` of `triangle`.
+    Edge {
+        /// A triangle having the edge.
+        triangle: u32,
+        /// The edge's index in that triangle (the vertex it is opposite).
+        edge: u8,
+    },
+    /// On a vertex (the point index of the vertex).
+    Vertex {
+        /// The vertex.
+        vertex: u32,
+        /// A triangle incident to it.
+        triangle: u32,
+    },
+    /// Outside the convex hull, beyond hull edge `edge` of `triangle`.
+    Outside {
+        /// A hull triangle.
+        triangle: u32,
+        /// Its hull edge that separates it from the point.
+        edge: u8,
+    },
+}
+
+/// A violated invariant found by [`Triangulation2::validate`].
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("invalid triangulation: {0}")]
+pub struct ValidationError(pub String);
+
+/// Delaunay triangulation of `points`.
+///
+/// Ties between cocircular points are broken by symbolic perturbation (see
+/// [`crate::predicates`]), so the result is unique and independent of input order. Duplicate
+/// points are merged (see [`Triangulation2::representative`]).
+///
+/// # Errors
+///
+/// [`Error::NonFinite`] or [`Error::OutOfRange`] for an unusable coordinate,
+/// [`Error::TooFewPoints`] for fewer than 3 distinct points, [`Error::Degenerate`] when all points
+/// are collinear.
+///
+/// # Example
+///
+/// ```
+/// let grid: Vec<[f64; 2]> = (0..10)
+///     .flat_map(|i| (0..10).map(move |j| [i as f64, j as f64]))
+///     .collect();
+/// let t = finer_triangulate::delaunay_2d(&grid)?;
+/// assert_eq!(t.triangles().len(), 2 * 9 * 9);
+/// t.validate()?;
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn delaunay_2d(points: &[[f64; 2]]) -> Result<Triangulation2, Error> {
+    let (mesh, representative) = build_mesh(points)?;
+    Ok(Triangulation2::from_mesh(&mesh, representative))
+}
+
+/// Builds the mutable mesh of `points`, returning it with the input → representative map.
+pub(crate) fn build_mesh(points: &[[f64; 2]]) -> Result<(Mesh2, Vec<u32>), Error> {
+    crate::check_points(points)?;
+    let order = insertion_order_2d(points);
+    let Some((a, b, c)) = initial_triangle(points, &order) else {
+        return Err(degeneracy_error(points));
+    };
+    let mut representative: Vec<u32> = (0..points.len() as u32).collect();
+    let mut mesh = Mesh2::new(points.to_vec(), a, b, c);
+    for &i in &order {
+        if i == a || i == b || i == c {
+            continue;
+        }
+        if let Inserted::Duplicate(v) = mesh.insert(i) {
+            representative[i as usize] = v;
+        }
+    }
+    Ok((mesh, representative))
+}
+
+/// The error for a point set without a proper triangle: too few points, or all collinear.
+fn degeneracy_error(points: &[[f64; 2]]) -> Error {
+    let mut distinct: Vec<[u64; 2]> = points
+        .iter()
+        .map(|p| [(p[0] + 0.0).to_bits(), (p[1] + 0.0).to_bits()])
+        .collect();
+    distinct.sort_unstable();
+    distinct.dedup();
+    let n = distinct.len();
+    if n < 3 {
+        Error::TooFewPoints {
+            distinct: n,
+            dim: 2,
+            needed: 3,
+        }
+    } else {
+        Error::Degenerate {
+            distinct: n,
+            dim: 2,
+            what: "line",
+        }
+    }
+}
+
+/// First counter-clockwise proper triangle in insertion order, if any.
+fn initial_triangle(points: &[[f64; 2]], order: &[u32]) -> Option<(u32, u32, u32)> {
+    let &a = order.first()?;
+    let pa = &points[a as usize];
+    let &b = order.iter().find(|&&i| points[i as usize] != *pa)?;
+    let pb = &points[b as usize];
+    for &c in order {
+        let o = orient2d(pa, pb, &points[c as usize]);
+        if o > 0.0 {
+            return Some((a, b, c));
+        }
+        if o < 0.0 {
+            return Some((a, c, b));
+        }
+    }
+    None
+}
+
+impl Triangulation2 {
+    /// Compacts a mesh: finite triangles only, neighbours across the hull become [`NO_NEIGHBOR`].
+    pub(crate) fn from_mesh(mesh: &Mesh2, representative: Vec<u32>) -> Self {
+        let slots = mesh.slots();
+        let mut compact = vec![NO_NEIGHBOR; slots];
+        let mut triangles = Vec::with_capacity(mesh.finite_count());
+        for t in mesh.finite_triangles() {
+            compact[t as usize] = triangles.len() as u32;
+            triangles.push(mesh.tv[t as usize]);
+        }
+        let mut neighbors = Vec::with_capacity(triangles.len());
+        let mut constrained = Vec::with_capacity(triangles.len());
+        for t in mesh.finite_triangles() {
+            let n = mesh.tn[t as usize];
+            neighbors.push(n.map(|u| compact[u as usize]));
+            constrained.push(mesh.tc[t as usize]);
+        }
+        let n = mesh.pts.len();
+        let mut vertex_triangle = vec![NO_NEIGHBOR; n];
+        for (i, tri) in triangles.iter().enumerate() {
+            for &v in tri {
+                vertex_triangle[v as usize] = i as u32;
+            }
+        }
+        let mut representative = representative;
+        representative.resize(n, 0);
+        for i in 0..n {
+            if representative[i] as usize >= n {
+                representative[i] = i as u32;
+            }
+            let r = representative[i] as usize;
+            if r != i {
+                vertex_triangle[i] = vertex_triangle[r];
+            }
+        }
+        // Hull: follow ghost triangles. Ghost [a, b, G] has its neighbour ghost [b, c, G] across
+        // edge 0, so this walks the hull clockwise; reverse for counter-clockwise.
+        let mut hull = Vec::new();
+        if let Some(g0) = (0..slots as u32).find(|&t| mesh.is_alive(t) && mesh.is_ghost(t)) {
+            let mut g = g0;
+            loop {
+                hull.push(mesh.tv[g as usize][0]);
+                g = mesh.tn[g as usize][0];
+                if g == g0 {
+                    break;
+                }
+            }
+            hull.reverse();
+            if let Some(pos) = (0..hull.len()).min_by_key(|&i| hull[i]) {
+                hull.rotate_left(pos);
+            }
+        }
+        Triangulation2 {
+            points: mesh.pts.clone(),
+            representative,
+            triangles,
+            neighbors,
+            vertex_triangle,
+            hull,
+            constrained,
+        }
+    }
+
+    /// All points: the input followed by any points the triangulation added (constraint crossings).
+    pub fn points(&self) -> &[[f64; 2]] {
+        &self.points
+    }
+
+    /// Counter-clockwise triangles as indices into [`points`](Self::points).
+    pub fn triangles(&self) -> &[[u32; 3]] {
+        &self.triangles
+    }
+
+    /// Neighbour triples: `neighbors()[t][k]` is across edge `k` (opposite vertex `k`) of
+    /// triangle `t`, or [`NO_NEIGHBOR`].
+    pub fn neighbors(&self) -> &[[u32; 3]] {
+        &self.neighbors
+    }
+
+    /// A triangle incident to the vertex that stands for point `i`.
+    pub fn vertex_triangle(&self, i: u32) -> u32 {
+        self.vertex_triangle[i as usize]
+    }
+
+    /// Convex hull vertices, counter-clockwise, starting from the smallest index. Points lying on
+    /// a hull edge are hull vertices too.
+    pub fn hull(&self) -> &[u32] {
+        &self.hull
+    }
+
+    /// The index of the point that stands for input point `i`: `i` itself, or for a duplicate the
+    /// earlier-inserted point with the same coordinates.
+    pub fn representative(&self, i: u32) -> u32 {
+        self.representative[i as usize]
+    }
+
+    /// Input indices that were merged into another point, with the point they were merged into.
+    pub fn duplicates(&self) -> impl Iterator<Item = (u32, u32)> + '_ {
+        self.representative
+            .iter()
+            .enumerate()
+            .filter(|(i, r)| *i as u32 != **r)
+            .map(|(i, &r)| (i as u32, r))
+    }
+
+    /// Whether edge `k` of triangle `t` is a constrained edge.
+    pub fn is_constrained(&self, t: u32, k: usize) -> bool {
+        self.constrained[t as usize] & (1 << k) != 0
+    }
+
+    /// The three corner points of triangle `t`.
+    pub fn triangle_points(&self, t: u32) -> [[f64; 2]; 3] {
+        self.triangles[t as usize].map(|v| self.points[v as usize])
+    }
+
+    /// Locates `p` by a remembering stochastic walk from triangle `hint` (any value is accepted;
+    /// an out-of-range hint starts from triangle 0).
+    ///
+    /// The walk visits O(√n) triangles for a random hint and O(1) from a nearby one.
+    pub fn locate(&self, p: [f64; 2], hint: u32) -> Location2 {
+        let n = self.triangles.len() as u32;
+        let mut t = if hint < n { hint } else { 0 };
+        let mut came_from = NO_NEIGHBOR;
+        let mut rng = (p[0].to_bits() ^ p[1].to_bits().rotate_left(17)) as u32 | 1;
+        loop {
+            let v = self.triangles[t as usize];
+            rng ^= rng << 13;
+            rng ^= rng >> 17;
+            rng ^= rng << 5;
+            let r = (rng % 3) as usize;
+            let mut moved = false;
+            for i in 0..3 {
+                let k = (r + i) % 3;
+                let nb = self.neighbors[t as usize][k];
+                if nb == came_from && nb != NO_NEIGHBOR {
+                    continue;
+                }
+                let a = &self.points[v[next(k)] as usize];
+                let b = &self.points[v[prev(k)] as usize];
+                if orient2d(a, b, &p) < 0.0 {
+                    if nb == NO_NEIGHBOR {
+                        return Location2::Outside {
+                            triangle: t,
+                            edge: k as u8,
+                        };
+                    }
+                    came_from = t;
+                    t = nb;
+                    moved = true;
+                    break;
+                }
+            }
+            if !moved {
+                return self.classify_inside(t, &p);
+            }
+        }
+    }
+
+    fn classify_inside(&self, t: u32, p: &[f64; 2]) -> Location2 {
+        let v = self.triangles[t as usize];
+        let mut zero_edges = [0usize; 3];
+        let mut zeros = 0;
+        for k in 0..3 {
+            let a = &self.points[v[next(k)] as usize];
+            let b = &self.points[v[prev(k)] as usize];
+            if orient2d(a, b, p) == 0.0 {
+                zero_edges[zeros] = k;
+                zeros += 1;
+            }
+        }
+        match zeros {
+            0 => Location2::Triangle(t),
+            1 => Location2::Edge {
+                triangle: t,
+                edge: zero_edges[0] as u8,
+            },
+            _ => {
+                // On two edges: the vertex they share is the one neither is opposite.
+                let k = 3 - zero_edges[0] - zero_edges[1];
+                Location2::Vertex {
+                    vertex: v[k],
+                    triangle: t,
+                }
+            }
+        }
+    }
+
+    /// Checks every invariant with exact predicates: positive orientation, symmetric neighbours,
+    /// the (constrained) Delaunay property on every edge under the symbolic perturbation,
+    /// a convex counter-clockwise hull, exact tiling of the hull (area), the Euler characteristic,
+    /// and that every input point is a vertex or a duplicate of one.
+    ///
+    /// # Errors
+    ///
+    /// The first violated invariant, described.
+    pub fn validate(&self) -> Result<(), ValidationError> {
+        let fail = |s: String| Err(ValidationError(s));
+        let np = self.points.len();
+        let nt = self.triangles.len();
+        if self.neighbors.len() != nt || self.constrained.len() != nt {
+            return fail("array lengths differ".into());
+        }
+        let mut used = vec![false; np];
+        for (t, tri) in self.triangles.iter().enumerate() {
+            for &v in tri {
+                if v as usize >= np {
+                    return fail(format!("triangle {t} has vertex {v} out of range"));
+                }
+                used[v as usize] = true;
+            }
+            let [a, b, c] = tri.map(|v| &self.points[v as usize]);
+            if orient2d(a, b, c) <= 0.0 {
+                return fail(format!("triangle {t} {tri:?} is not counter-clockwise"));
+            }
+            for k in 0..3 {
+                let nb = self.neighbors[t][k];
+                let (u, w) = (tri[next(k)], tri[prev(k)]);
+                if nb == NO_NEIGHBOR {
+                    if self.is_constrained(t as u32, k) {
+                        // A constrained hull edge is fine.
+                    }
+                    continue;
+                }
+                let Some(ntri) = self.triangles.get(nb as usize) else {
+                    return fail(format!("triangle {t} has neighbour {nb} out of range"));
+                };
+                let Some(kn) = (0..3).find(|&j| self.neighbors[nb as usize][j] == t as u32) else {
+                    return fail(format!("neighbour {nb} of {t} does not point back"));
+                };
+                if ntri[next(kn)] != w || ntri[prev(kn)] != u {
+                    return fail(format!("triangles {t} and {nb} do not share edge {k}"));
+                }
+                if self.is_constrained(t as u32, k) != self.is_constrained(nb, kn) {
+                    return fail(format!("edge {k} of {t} is constrained on one side only"));
+                }
+                if !self.is_constrained(t as u32, k) {
+                    let d = &self.points[ntri[kn] as usize];
+                    if incircle_sos(a, b, c, d) > 0 {
+                        return fail(format!(
+                            "edge {k} of triangle {t} is not (perturbed) Delaunay: vertex {} is \
+                             inside the circumcircle",
+                            ntri[kn]
+                        ));
+                    }
+                }
+            }
+        }
+        for (i, &r) in self.representative.iter().enumerate() {
+            if r as usize == i {
+                if !used[i] {
+                    return fail(format!("point {i} is neither a vertex nor a duplicate"));
+                }
+            } else if r as usize >= np
+                || self.representative[r as usize] != r
+                || self.points[r as usize] != self.points[i]
+            {
+                return fail(format!("point {i} is marked a duplicate of {r}, wrongly"));
+            }
+        }
+        for (i, &t) in self.vertex_triangle.iter().enumerate() {
+            let r = self.representative[i];
+            if t as usize >= nt || !self.triangles[t as usize].contains(&r) {
+                return fail(format!("vertex_triangle of point {i} is wrong"));
+            }
+        }
+        // Hull: convex and counter-clockwise, and made of exactly the NO_NEIGHBOR edges.
+        let h = self.hull.len();
+        if h < 3 {
+            return fail("hull has fewer than 3 vertices".into());
+        }
+        for i in 0..h {
+            let a = &self.points[self.hull[i] as usize];
+            let b = &self.points[self.hull[(i + 1) % h] as usize];
+            let c = &self.points[self.hull[(i + 2) % h] as usize];
+            if orient2d(a, b, c) < 0.0 {
+                return fail(format!("hull turns clockwise at position {}", (i + 1) % h));
+            }
+        }
+        let boundary_edges = self
+            .neighbors
+            .iter()
+            .flatten()
+            .filter(|&&n| n == NO_NEIGHBOR)
+            .count();
+        if boundary_edges != h {
+            return fail(format!(
+                "{boundary_edges} boundary edges but {h} hull vertices"
+            ));
+        }
+        // Euler: V - E + F = 1 for a triangulated disc.
+        let v = used.iter().filter(|&&u| u).count() as i64;
+        let e = ((3 * nt + h) / 2) as i64;
+        if v - e + nt as i64 != 1 {
+            return fail(format!("Euler characteristic V - E + F = {} ≠ 1", v - e + nt as i64));
+        }
+        // Exact tiling: the triangles' areas sum to the hull polygon's area.
+        let scale = ExactScale::new(&self.points);
+        let mut total = BigInt::zero();
+        for tri in &self.triangles {
+            total += scale.area2(tri[0], tri[1], tri[2]);
+        }
+        let mut hull_area = BigInt::zero();
+        for i in 1..h - 1 {
+            hull_area += scale.area2(self.hull[0], self.hull[i], self.hull[i + 1]);
+        }
+        if total != hull_area {
+            return fail("triangle areas do not sum to the hull's area".into());
+        }
+        Ok(())
+    }
+}
+
+/// Point coordinates as big integers under one power-of-two scale, for exact area sums.
+struct ExactScale {
+    coords: Vec<[BigInt; 2]>,
+}
+
+impl ExactScale {
+    fn new(points: &[[f64; 2]]) -> Self {
+        let min_exp = points
+            .iter()
+            .flatten()
+            .filter(|x| **x != 0.0)
+            .map(|&x| exponent_of(x))
+            .min()
+            .unwrap_or(0);
+        let coords = points
+            .iter()
+            .map(|p| p.map(|x| to_scaled_int(x, min_exp)))
+            .collect();
+        ExactScale { coords }
+    }
+
+    fn area2(&self, a: u32, b: u32, c: u32) -> BigInt {
+        let [ax, ay] = &self.coords[a as usize];
+        let [bx, by] = &self.coords[b as usize];
+        let [cx, cy] = &self.coords[c as usize];
+        (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+    }
+}
+
+fn mantissa_exponent(x: f64) -> (i64, i32) {
+    let bits = x.to_bits();
+    let sign: i64 = if bits >> 63 == 0 { 1 } else { -1 };
+    let e = ((bits >> 52) & 0x7ff) as i32;
+    let f = bits & 0x000f_ffff_ffff_ffff;
+    if e == 0 {
+        (sign * f as i64, -1074)
+    } else {
+        (sign * (f | 0x0010_0000_0000_0000) as i64, e - 1075)
+    }
+}
+
+fn exponent_of(x: f64) -> i32 {
+    mantissa_exponent(x).1
+}
+
+fn to_scaled_int(x: f64, min_exp: i32) -> BigInt {
+    if x == 0.0 {
+        return BigInt::zero();
+    }
+    let (m, e) = mantissa_exponent(x);
+    BigInt::from(m) << ((e - min_exp) as usize)
+}
