@@ -1,1 +1,48 @@
-fn main() {}
+//! `finer`: path classes finer than homotopy, from the command line.
+//!
+//! The binary only parses arguments, calls the library crates and prints. Every failure becomes
+//! one line on stderr naming the file, the object and the problem, with exit code 2 (bad input or
+//! usage); a negative answer (no path exists) is exit code 1.
+
+mod error;
+mod output;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+pub use error::CliError;
+
+/// Path classes finer than homotopy: decompose scenes, classify paths, plan.
+#[derive(Debug, Parser)]
+#[command(name = "finer", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {}
+
+fn run(cli: Cli) -> Result<ExitCode, CliError> {
+    match cli.command {}
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // Help and version go to stdout with success; usage errors exit 2 like bad input.
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    match run(cli) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("finer: error: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}

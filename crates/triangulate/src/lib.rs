@@ -78,7 +78,9 @@ pub enum Error {
         needed: usize,
     },
     /// All points lie on a line (2D) or plane (3D).
-    #[error("all {distinct} distinct points lie on a {what}; a {dim}D triangulation needs them to span {dim}D")]
+    #[error(
+        "all {distinct} distinct points lie on a {what}; a {dim}D triangulation needs them to span {dim}D"
+    )]
     Degenerate {
         /// Number of distinct input points.
         distinct: usize,

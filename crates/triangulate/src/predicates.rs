@@ -260,7 +260,9 @@ mod tests {
         let base = [0.5, 0.5];
         let mut seed = 7u64;
         let mut next = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((seed >> 33) % 7) as i64 - 3
         };
         for _ in 0..2000 {
@@ -276,7 +278,10 @@ mod tests {
             let c = [nudge(24.0, next()), nudge(24.0, next())];
             let d = [nudge(1.0, next()), nudge(23.5, next())];
             assert_eq!(sign(orient2d(&a, &b, &c)), exact_orient2d(&a, &b, &c));
-            assert_eq!(sign(incircle(&a, &b, &d, &c)), exact_incircle(&a, &b, &d, &c));
+            assert_eq!(
+                sign(incircle(&a, &b, &d, &c)),
+                exact_incircle(&a, &b, &d, &c)
+            );
             let a3 = [a[0], a[1], nudge(0.5, next())];
             let b3 = [b[0], b[1], nudge(12.0, next())];
             let c3 = [c[0], c[1], nudge(24.0, next())];
@@ -396,8 +401,14 @@ mod tests {
         assert!(check_coordinate(0.0).is_ok());
         assert!(check_coordinate(-0.0).is_ok());
         assert!(check_coordinate(1e30).is_ok());
-        assert_eq!(check_coordinate(f64::NAN), Err(CoordinateProblem::NotFinite));
-        assert_eq!(check_coordinate(f64::INFINITY), Err(CoordinateProblem::NotFinite));
+        assert_eq!(
+            check_coordinate(f64::NAN),
+            Err(CoordinateProblem::NotFinite)
+        );
+        assert_eq!(
+            check_coordinate(f64::INFINITY),
+            Err(CoordinateProblem::NotFinite)
+        );
         assert_eq!(check_coordinate(1e300), Err(CoordinateProblem::OutOfRange));
         assert_eq!(check_coordinate(1e-300), Err(CoordinateProblem::OutOfRange));
         assert_eq!(MAX_COORDINATE, 2f64.powi(140));

@@ -452,7 +452,10 @@ impl Triangulation2 {
         let v = used.iter().filter(|&&u| u).count() as i64;
         let e = ((3 * nt + h) / 2) as i64;
         if v - e + nt as i64 != 1 {
-            return fail(format!("Euler characteristic V - E + F = {} ≠ 1", v - e + nt as i64));
+            return fail(format!(
+                "Euler characteristic V - E + F = {} ≠ 1",
+                v - e + nt as i64
+            ));
         }
         // Exact tiling: the triangles' areas sum to the hull polygon's area.
         let scale = ExactScale::new(&self.points);
