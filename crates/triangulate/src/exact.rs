@@ -122,6 +122,19 @@ pub fn exact_insphere(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3], e:
     -sign_of(&det4(&m))
 }
 
+/// Whether the three lines through `(p[0], p[1])`, `(p[2], p[3])` and `(p[4], p[5])` pass through
+/// one point (or are all parallel), decided exactly.
+pub fn exact_lines_concurrent(p: &[[f64; 2]; 6]) -> bool {
+    let flat: Vec<f64> = p.iter().flat_map(|q| q.iter().copied()).collect();
+    let v = scaled(&flat);
+    // Line through (x1, y1), (x2, y2): (y1 - y2) x + (x2 - x1) y + (x1 y2 - x2 y1) = 0.
+    let m: [[BigInt; 3]; 3] = std::array::from_fn(|i| {
+        let (x1, y1, x2, y2) = (&v[4 * i], &v[4 * i + 1], &v[4 * i + 2], &v[4 * i + 3]);
+        [y1 - y2, x2 - x1, x1 * y2 - x2 * y1]
+    });
+    det3(&m).is_zero()
+}
+
 fn rational(x: f64) -> BigRational {
     BigRational::from_float(x).unwrap_or_else(BigRational::zero)
 }
@@ -152,14 +165,15 @@ fn rational_det(m: Vec<Vec<BigRational>>) -> BigRational {
         }
         let p = m[col][col].clone();
         det *= &p;
-        for r in col + 1..n {
-            let f = &m[r][col] / &p;
+        let (top, bottom) = m.split_at_mut(col + 1);
+        let pivot_row = &top[col];
+        for row in bottom.iter_mut() {
+            let f = &row[col] / &p;
             if f.is_zero() {
                 continue;
             }
-            for c in col..n {
-                let sub = &f * &m[col][c];
-                m[r][c] -= sub;
+            for (x, y) in row.iter_mut().zip(pivot_row).skip(col) {
+                *x -= &f * y;
             }
         }
     }
@@ -254,6 +268,31 @@ mod tests {
             let (m, e) = decompose(x);
             assert_eq!(m as f64 * 2f64.powi(e), x, "{x}");
         }
+    }
+
+    #[test]
+    fn concurrency_of_lines() {
+        // y = x, y = 2 - x and x = 1 meet at (1, 1); y = 0.1 x + 0.3 misses it.
+        let l1 = [[0.0, 0.0], [3.0, 3.0]];
+        let l2 = [[0.0, 2.0], [2.0, 0.0]];
+        let l3 = [[1.0, -5.0], [1.0, 7.0]];
+        let l4 = [[0.0, 0.3], [10.0, 1.3]];
+        assert!(exact_lines_concurrent(&[
+            l1[0], l1[1], l2[0], l2[1], l3[0], l3[1]
+        ]));
+        assert!(!exact_lines_concurrent(&[
+            l1[0], l1[1], l2[0], l2[1], l4[0], l4[1]
+        ]));
+        // Concurrent at a point that is not representable: (3.4, 3.4).
+        let a = [
+            [3.0, 4.0],
+            [5.0, 1.0],
+            [4.0, 1.0],
+            [3.0, 5.0],
+            [5.0, 5.0],
+            [0.0, 0.0],
+        ];
+        assert!(exact_lines_concurrent(&a));
     }
 
     #[test]

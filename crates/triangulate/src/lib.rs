@@ -32,12 +32,14 @@
 //! ```
 #![deny(missing_docs)]
 
+mod cdt;
 pub mod exact;
 mod mesh2;
 pub mod order;
 pub mod predicates;
 mod tri2;
 
+pub use cdt::{ConstrainedTriangulation2, Crossing, constrained_delaunay_2d};
 pub use tri2::{Location2, NO_NEIGHBOR, Triangulation2, ValidationError, delaunay_2d};
 
 /// Why a triangulation could not be built.
@@ -96,6 +98,12 @@ pub enum Error {
         count: usize,
         /// The maximum.
         max: usize,
+    },
+    /// Rounded crossing points kept bending constraint segments into new crossings.
+    #[error("constraint {index}: crossings with other constraints could not be resolved")]
+    TangledConstraints {
+        /// Index of the segment being inserted.
+        index: usize,
     },
     /// A constraint segment refers to a missing point or joins a point to itself.
     #[error("constraint {index} ({a}, {b}): {problem}")]

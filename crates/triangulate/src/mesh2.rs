@@ -34,6 +34,15 @@ pub(crate) enum Walk {
     Outside(u32),
 }
 
+/// Which triangles a new point's cavity takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Cavity {
+    /// All triangles in conflict (Bowyer–Watson), for unconstrained meshes.
+    Delaunay,
+    /// Only the triangle(s) containing the point; flips follow.
+    Minimal,
+}
+
 /// Result of inserting a point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Inserted {
@@ -43,17 +52,26 @@ pub(crate) enum Inserted {
     Duplicate(u32),
 }
 
+/// One triangle slot: 32 bytes, so a triangle's vertices, neighbours and flags share a cache line.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Tri {
+    /// Vertices, counter-clockwise; `[DEAD; 3]` for a free slot.
+    pub(crate) v: [u32; 3],
+    /// Neighbours, `n[k]` across edge `k`.
+    pub(crate) n: [u32; 3],
+    /// Scratch mark for cavity searches (a generation number).
+    mark: u32,
+    /// Constrained-edge bits: bit `k` set when edge `k` is constrained.
+    pub(crate) c: u8,
+}
+
 /// Mutable triangle mesh with ghost triangles (see the module documentation).
 #[derive(Debug, Clone)]
 pub(crate) struct Mesh2 {
     /// All points; vertex ids are indices into this.
     pub(crate) pts: Vec<[f64; 2]>,
-    /// Vertex triples, counter-clockwise; `[DEAD; 3]` for free slots.
-    pub(crate) tv: Vec<[u32; 3]>,
-    /// Neighbour triples, `tn[t][k]` across edge `k`.
-    pub(crate) tn: Vec<[u32; 3]>,
-    /// Constrained-edge bits: bit `k` set when edge `k` of the triangle is constrained.
-    pub(crate) tc: Vec<u8>,
+    /// Triangle slots.
+    pub(crate) tri: Vec<Tri>,
     /// For each point, one live triangle incident to it, or `NONE` if it is not a vertex.
     pub(crate) vt: Vec<u32>,
     free: Vec<u32>,
@@ -61,9 +79,10 @@ pub(crate) struct Mesh2 {
     live: usize,
     /// Start of the next walk.
     last: u32,
+    /// Whether any edge has ever been constrained (insertion then splits and flips).
+    has_constraints: bool,
     rng: u32,
     // Scratch, kept to avoid allocation per insertion.
-    mark: Vec<u32>,
     generation: u32,
     stack: Vec<u32>,
     cavity: Vec<u32>,
@@ -77,12 +96,15 @@ struct Boundary {
     /// Edge start and end, counter-clockwise as seen from inside the cavity.
     u: u32,
     w: u32,
-    /// The triangle outside the cavity across the edge.
+    /// The triangle outside the cavity across the edge, and the index of the edge in it.
     outside: u32,
+    back: u8,
     /// Whether the edge is constrained.
     constrained: bool,
-    /// The new triangle built on this edge.
+    /// The new triangle built on this edge, and where `u` and `w` sit in it.
     new: u32,
+    pos_u: u8,
+    pos_w: u8,
 }
 
 #[inline(always)]
@@ -112,15 +134,13 @@ impl Mesh2 {
         let n = pts.len();
         let mut m = Mesh2 {
             pts,
-            tv: Vec::with_capacity(2 * n + 8),
-            tn: Vec::with_capacity(2 * n + 8),
-            tc: Vec::with_capacity(2 * n + 8),
+            tri: Vec::with_capacity(2 * n + 8),
             vt: vec![NONE; n],
             free: Vec::new(),
             live: 0,
             last: 0,
+            has_constraints: false,
             rng: 0x9e37_79b9,
-            mark: Vec::new(),
             generation: 0,
             stack: Vec::new(),
             cavity: Vec::new(),
@@ -133,11 +153,11 @@ impl Mesh2 {
         let g0 = m.alloc([c, b, GHOST]);
         let g1 = m.alloc([a, c, GHOST]);
         let g2 = m.alloc([b, a, GHOST]);
-        m.tn[t0 as usize] = [g0, g1, g2];
+        m.tri[t0 as usize].n = [g0, g1, g2];
         // Ghost [x, y, G]: edge 2 = (x, y) is the hull edge; edge 0 = (y, G); edge 1 = (G, x).
-        m.tn[g0 as usize] = [g2, g1, t0]; // (b,G) shared with g2=[b,a,G]'s edge 1 (G,b)
-        m.tn[g1 as usize] = [g0, g2, t0];
-        m.tn[g2 as usize] = [g1, g0, t0];
+        m.tri[g0 as usize].n = [g2, g1, t0]; // (b,G) shared with g2=[b,a,G]'s edge 1 (G,b)
+        m.tri[g1 as usize].n = [g0, g2, t0];
+        m.tri[g2 as usize].n = [g1, g0, t0];
         m.vt[a as usize] = t0;
         m.vt[b as usize] = t0;
         m.vt[c as usize] = t0;
@@ -145,23 +165,25 @@ impl Mesh2 {
         m
     }
 
-    fn alloc(&mut self, v: [u32; 3]) -> u32 {
+    pub(crate) fn alloc(&mut self, v: [u32; 3]) -> u32 {
         self.live += 1;
+        let slot = Tri {
+            v,
+            n: [NONE; 3],
+            mark: 0,
+            c: 0,
+        };
         if let Some(t) = self.free.pop() {
-            self.tv[t as usize] = v;
-            self.tn[t as usize] = [NONE; 3];
-            self.tc[t as usize] = 0;
+            self.tri[t as usize] = slot;
             t
         } else {
-            self.tv.push(v);
-            self.tn.push([NONE; 3]);
-            self.tc.push(0);
-            (self.tv.len() - 1) as u32
+            self.tri.push(slot);
+            (self.tri.len() - 1) as u32
         }
     }
 
-    fn release(&mut self, t: u32) {
-        self.tv[t as usize] = [DEAD; 3];
+    pub(crate) fn release(&mut self, t: u32) {
+        self.tri[t as usize].v = [DEAD; 3];
         self.live -= 1;
         self.free.push(t);
     }
@@ -169,13 +191,13 @@ impl Mesh2 {
     /// Whether slot `t` holds a live triangle.
     #[inline]
     pub(crate) fn is_alive(&self, t: u32) -> bool {
-        self.tv[t as usize][0] != DEAD
+        self.tri[t as usize].v[0] != DEAD
     }
 
     /// Whether live triangle `t` is a ghost.
     #[inline]
     pub(crate) fn is_ghost(&self, t: u32) -> bool {
-        self.tv[t as usize][2] == GHOST
+        self.tri[t as usize].v[2] == GHOST
     }
 
     /// Number of live finite triangles.
@@ -184,7 +206,7 @@ impl Mesh2 {
     }
 
     fn ghost_count(&self) -> usize {
-        (0..self.tv.len() as u32)
+        (0..self.tri.len() as u32)
             .filter(|&t| self.is_alive(t) && self.is_ghost(t))
             .count()
     }
@@ -192,7 +214,7 @@ impl Mesh2 {
     /// Position of vertex `v` in triangle `t`.
     #[inline]
     pub(crate) fn index_of(&self, t: u32, v: u32) -> usize {
-        let tv = &self.tv[t as usize];
+        let tv = &self.tri[t as usize].v;
         if tv[0] == v {
             0
         } else if tv[1] == v {
@@ -206,7 +228,7 @@ impl Mesh2 {
     /// Position of neighbour `nb` among the neighbours of `t`.
     #[inline]
     pub(crate) fn neighbor_index(&self, t: u32, nb: u32) -> usize {
-        let tn = &self.tn[t as usize];
+        let tn = &self.tri[t as usize].n;
         if tn[0] == nb {
             0
         } else if tn[1] == nb {
@@ -235,13 +257,13 @@ impl Mesh2 {
 
     /// A live triangle to start a walk from, near `hint` if it is live.
     fn start(&self, hint: u32) -> u32 {
-        if (hint as usize) < self.tv.len() && self.is_alive(hint) {
+        if (hint as usize) < self.tri.len() && self.is_alive(hint) {
             return hint;
         }
-        if (self.last as usize) < self.tv.len() && self.is_alive(self.last) {
+        if (self.last as usize) < self.tri.len() && self.is_alive(self.last) {
             return self.last;
         }
-        (0..self.tv.len() as u32)
+        (0..self.tri.len() as u32)
             .find(|&t| self.is_alive(t))
             .unwrap_or(0)
     }
@@ -251,16 +273,16 @@ impl Mesh2 {
     pub(crate) fn walk(&mut self, p: &[f64; 2], hint: u32) -> Walk {
         let mut t = self.start(hint);
         if self.is_ghost(t) {
-            t = self.tn[t as usize][2];
+            t = self.tri[t as usize].n[2];
         }
         let mut came_from = NONE;
         loop {
-            let v = self.tv[t as usize];
+            let v = self.tri[t as usize].v;
             let r = self.random3();
             let mut moved = false;
             for i in 0..3 {
                 let k = (r + i) % 3;
-                let nb = self.tn[t as usize][k];
+                let nb = self.tri[t as usize].n[k];
                 if nb == came_from {
                     continue;
                 }
@@ -287,7 +309,7 @@ impl Mesh2 {
     /// circumcircle, or, for a ghost, strictly beyond its hull edge or strictly inside it.
     #[inline]
     pub(crate) fn in_conflict(&self, t: u32, p: &[f64; 2]) -> bool {
-        let v = self.tv[t as usize];
+        let v = self.tri[t as usize].v;
         let a = &self.pts[v[0] as usize];
         let b = &self.pts[v[1] as usize];
         if v[2] == GHOST {
@@ -299,12 +321,9 @@ impl Mesh2 {
     }
 
     fn next_generation(&mut self) -> u32 {
-        if self.mark.len() < self.tv.len() {
-            self.mark.resize(self.tv.len() + self.tv.len() / 2 + 16, 0);
-        }
         self.generation = self.generation.wrapping_add(1);
         if self.generation == 0 {
-            self.mark.iter_mut().for_each(|m| *m = 0);
+            self.tri.iter_mut().for_each(|t| t.mark = 0);
             self.generation = 1;
         }
         self.generation
@@ -317,7 +336,7 @@ impl Mesh2 {
         let p = self.pts[i as usize];
         let seed = match self.walk(&p, self.last) {
             Walk::Inside(t) => {
-                for &v in &self.tv[t as usize] {
+                for &v in &self.tri[t as usize].v {
                     if self.pts[v as usize] == p {
                         return Inserted::Duplicate(v);
                     }
@@ -326,48 +345,74 @@ impl Mesh2 {
             }
             Walk::Outside(t) => t,
         };
-        self.insert_from_seed(i, seed);
+        if self.has_constraints {
+            // With constraints a conflict region grown across unconstrained edges need not be
+            // star-shaped from p (it can wrap around a constraint's end), so split the containing
+            // triangle (or edge) and restore the constrained Delaunay property by flips instead.
+            self.insert_from_seed(i, seed, Cavity::Minimal);
+            let opposite: Vec<(u32, u32)> = self.boundary.iter().map(|b| (b.u, b.w)).collect();
+            self.legalize(opposite);
+        } else {
+            self.insert_from_seed(i, seed, Cavity::Delaunay);
+        }
         Inserted::New
     }
 
-    /// Bowyer–Watson insertion of point `i`, whose conflict region contains triangle `seed`.
-    pub(crate) fn insert_from_seed(&mut self, i: u32, seed: u32) {
+    /// Bowyer–Watson insertion of point `i`, whose cavity contains triangle `seed`.
+    pub(crate) fn insert_from_seed(&mut self, i: u32, seed: u32, rule: Cavity) {
         let p = self.pts[i as usize];
         let g = self.next_generation();
         self.cavity.clear();
         self.boundary.clear();
         self.stack.clear();
-        self.mark[seed as usize] = g;
+        self.tri[seed as usize].mark = g;
         self.stack.push(seed);
+        let mut any_constrained = false;
         while let Some(t) = self.stack.pop() {
             self.cavity.push(t);
-            let v = self.tv[t as usize];
+            let Tri { v, n, c, .. } = self.tri[t as usize];
+            any_constrained |= c != 0;
             for k in 0..3 {
-                let nb = self.tn[t as usize][k];
-                if self.mark[nb as usize] == g {
+                let nb = n[k];
+                if self.tri[nb as usize].mark == g {
                     continue;
                 }
-                let constrained = self.tc[t as usize] & (1 << k) != 0;
+                let constrained = c & (1 << k) != 0;
                 let (u, w) = (v[next(k)], v[prev(k)]);
-                let grow = if constrained {
-                    // Cross a constrained edge only if p lies on it (the edge is then split).
+                let on_edge = || {
                     u != GHOST
                         && w != GHOST
                         && orient2d(&self.pts[u as usize], &self.pts[w as usize], &p) == 0.0
                         && strictly_between(&self.pts[u as usize], &self.pts[w as usize], &p)
-                } else {
-                    self.in_conflict(nb, &p)
+                };
+                let grow = match rule {
+                    // Cross a constrained edge only if p lies on it (the edge is then split).
+                    _ if constrained => on_edge(),
+                    Cavity::Delaunay => self.in_conflict(nb, &p),
+                    // The containing triangle, the one across an edge p lies on, and for a point
+                    // outside the hull the ghosts whose hull edges it sees.
+                    Cavity::Minimal => {
+                        if v[2] == GHOST {
+                            self.is_ghost(nb) && self.in_conflict(nb, &p)
+                        } else {
+                            on_edge()
+                        }
+                    }
                 };
                 if grow {
-                    self.mark[nb as usize] = g;
+                    self.tri[nb as usize].mark = g;
                     self.stack.push(nb);
                 } else {
+                    let back = self.neighbor_index(nb, t) as u8;
                     self.boundary.push(Boundary {
                         u,
                         w,
                         outside: nb,
+                        back,
                         constrained,
                         new: NONE,
+                        pos_u: 0,
+                        pos_w: 0,
                     });
                 }
             }
@@ -375,12 +420,11 @@ impl Mesh2 {
         // Constrained edges that p splits: remembered as vertex pairs so the halves can be marked.
         let mut split: [(u32, u32); 2] = [(NONE, NONE); 2];
         let mut n_split = 0;
-        for &t in &self.cavity {
-            let v = self.tv[t as usize];
-            for k in 0..3 {
-                if self.tc[t as usize] & (1 << k) != 0 {
-                    let nb = self.tn[t as usize][k];
-                    if self.mark[nb as usize] == g && n_split < 2 {
+        if any_constrained {
+            for &t in &self.cavity {
+                let Tri { v, n, c, .. } = self.tri[t as usize];
+                for k in 0..3 {
+                    if c & (1 << k) != 0 && self.tri[n[k] as usize].mark == g && n_split < 2 {
                         let (u, w) = (v[next(k)], v[prev(k)]);
                         if !split[..n_split].contains(&(w, u)) {
                             split[n_split] = (u, w);
@@ -394,61 +438,46 @@ impl Mesh2 {
             let t = self.cavity[idx];
             self.release(t);
         }
-        // One new triangle per boundary edge.
+        // One new triangle per boundary edge (u, w): [u, w, p], rotated to keep a ghost last.
         for bi in 0..self.boundary.len() {
-            let Boundary {
-                u,
-                w,
-                outside,
-                constrained,
-                ..
-            } = self.boundary[bi];
-            let tri = if u == GHOST {
-                [w, i, GHOST]
-            } else if w == GHOST {
-                [i, u, GHOST]
+            let b = self.boundary[bi];
+            let (tri, opp, pos_u, pos_w) = if b.u == GHOST {
+                ([b.w, i, GHOST], 1, 2, 0)
+            } else if b.w == GHOST {
+                ([i, b.u, GHOST], 0, 1, 2)
             } else {
-                [u, w, i]
+                ([b.u, b.w, i], 2, 0, 1)
             };
             let nt = self.alloc(tri);
-            self.boundary[bi].new = nt;
-            let opp = self.index_of(nt, i);
-            self.tn[nt as usize][opp] = outside;
-            if constrained {
-                self.tc[nt as usize] |= 1 << opp;
+            let slot = &mut self.tri[nt as usize];
+            slot.n[opp] = b.outside;
+            if b.constrained {
+                slot.c |= 1 << opp;
             }
-            // The outside triangle pointed at a cavity triangle across this edge.
-            let ov = self.tv[outside as usize];
-            let k_out = (0..3)
-                .find(|&k| ov[next(k)] == w && ov[prev(k)] == u)
-                .unwrap_or(0);
-            self.tn[outside as usize][k_out] = nt;
-            if u == GHOST {
-                self.link_ghost = nt;
+            self.tri[b.outside as usize].n[b.back as usize] = nt;
+            let e = &mut self.boundary[bi];
+            e.new = nt;
+            e.pos_u = pos_u;
+            e.pos_w = pos_w;
+            if b.u == GHOST {
+                self.link_ghost = bi as u32;
             } else {
-                self.link[u as usize] = nt;
-                self.vt[u as usize] = nt;
+                self.link[b.u as usize] = bi as u32;
+                self.vt[b.u as usize] = nt;
             }
         }
-        // Link consecutive new triangles: [u, w, p] meets the triangle starting at w along (w, p).
+        // Link consecutive new triangles: [u, w, p] meets the one built on (w, x) along (w, p),
+        // which is opposite u in the first and opposite x (its own `w` end) in the second.
         for bi in 0..self.boundary.len() {
-            let Boundary { u, w, new: t, .. } = self.boundary[bi];
-            let t_w = if w == GHOST {
+            let b = self.boundary[bi];
+            let next_bi = if b.w == GHOST {
                 self.link_ghost
             } else {
-                self.link[w as usize]
+                self.link[b.w as usize]
             };
-            let k_t = self.index_of(t, u); // edge (w, p) is opposite u
-            self.tn[t as usize][k_t] = t_w;
-            // In t_w = [w, x, p], edge (p, w) is opposite x, its other boundary vertex.
-            let x = {
-                let tv = self.tv[t_w as usize];
-                let kw = self.index_of(t_w, w);
-                let kp = self.index_of(t_w, i);
-                tv[3 - kw - kp]
-            };
-            let k_w = self.index_of(t_w, x);
-            self.tn[t_w as usize][k_w] = t;
+            let nb = self.boundary[next_bi as usize];
+            self.tri[b.new as usize].n[b.pos_u as usize] = nb.new;
+            self.tri[nb.new as usize].n[nb.pos_w as usize] = b.new;
         }
         // Mark the halves of split constraints.
         for &(a, b) in &split[..n_split] {
@@ -477,7 +506,7 @@ impl Mesh2 {
     pub(crate) fn find_edge(&self, a: u32, b: u32) -> Option<(u32, usize)> {
         for t in self.star(a) {
             let ka = self.index_of(t, a);
-            if self.tv[t as usize][next(ka)] == b {
+            if self.tri[t as usize].v[next(ka)] == b {
                 return Some((t, prev(ka)));
             }
         }
@@ -490,48 +519,49 @@ impl Mesh2 {
         let Some((t, k)) = self.find_edge(a, b).or_else(|| self.find_edge(b, a)) else {
             return false;
         };
-        self.tc[t as usize] |= 1 << k;
-        let nb = self.tn[t as usize][k];
+        self.has_constraints = true;
+        self.tri[t as usize].c |= 1 << k;
+        let nb = self.tri[t as usize].n[k];
         let kn = self.neighbor_index(nb, t);
-        self.tc[nb as usize] |= 1 << kn;
+        self.tri[nb as usize].c |= 1 << kn;
         true
     }
 
     /// Iterates over live finite triangle ids.
     pub(crate) fn finite_triangles(&self) -> impl Iterator<Item = u32> + '_ {
-        (0..self.tv.len() as u32).filter(move |&t| self.is_alive(t) && !self.is_ghost(t))
+        (0..self.tri.len() as u32).filter(move |&t| self.is_alive(t) && !self.is_ghost(t))
     }
 
     /// Replaces the two triangles on either side of the edge `k` of `t` by the two triangles on the
     /// other diagonal of their quadrilateral. The caller guarantees the quadrilateral is convex.
     /// Returns the two new triangles, the first containing the old `tv[t][k]`.
     pub(crate) fn flip(&mut self, t: u32, k: usize) -> (u32, u32) {
-        let u = self.tn[t as usize][k];
+        let u = self.tri[t as usize].n[k];
         let ku = self.neighbor_index(u, t);
-        let tv = self.tv[t as usize];
-        let uv = self.tv[u as usize];
+        let tv = self.tri[t as usize].v;
+        let uv = self.tri[u as usize].v;
         let (a, b, c) = (tv[k], tv[next(k)], tv[prev(k)]); // t = [a, b, c], edge (b, c)
         let d = uv[ku]; // u = [d, c, b]
-        let n_ab = self.tn[t as usize][prev(k)]; // across (a, b)
-        let n_ca = self.tn[t as usize][next(k)]; // across (c, a)
-        let n_bd = self.tn[u as usize][next(ku)]; // across (b, d)
-        let n_dc = self.tn[u as usize][prev(ku)]; // across (d, c)
-        let c_ab = self.tc[t as usize] >> prev(k) & 1;
-        let c_ca = self.tc[t as usize] >> next(k) & 1;
-        let c_bd = self.tc[u as usize] >> next(ku) & 1;
-        let c_dc = self.tc[u as usize] >> prev(ku) & 1;
+        let n_ab = self.tri[t as usize].n[prev(k)]; // across (a, b)
+        let n_ca = self.tri[t as usize].n[next(k)]; // across (c, a)
+        let n_bd = self.tri[u as usize].n[next(ku)]; // across (b, d)
+        let n_dc = self.tri[u as usize].n[prev(ku)]; // across (d, c)
+        let c_ab = self.tri[t as usize].c >> prev(k) & 1;
+        let c_ca = self.tri[t as usize].c >> next(k) & 1;
+        let c_bd = self.tri[u as usize].c >> next(ku) & 1;
+        let c_dc = self.tri[u as usize].c >> prev(ku) & 1;
         // New t = [a, b, d], new u = [a, d, c].
-        self.tv[t as usize] = [a, b, d];
-        self.tn[t as usize] = [n_bd, u, n_ab];
-        self.tc[t as usize] = (c_bd as u8) | ((c_ab as u8) << 2);
-        self.tv[u as usize] = [a, d, c];
-        self.tn[u as usize] = [n_dc, n_ca, t];
-        self.tc[u as usize] = (c_dc as u8) | ((c_ca as u8) << 1);
+        self.tri[t as usize].v = [a, b, d];
+        self.tri[t as usize].n = [n_bd, u, n_ab];
+        self.tri[t as usize].c = c_bd | (c_ab << 2);
+        self.tri[u as usize].v = [a, d, c];
+        self.tri[u as usize].n = [n_dc, n_ca, t];
+        self.tri[u as usize].c = c_dc | (c_ca << 1);
         // Outer neighbours that changed sides.
         let kb = self.neighbor_index(n_bd, u);
-        self.tn[n_bd as usize][kb] = t;
+        self.tri[n_bd as usize].n[kb] = t;
         let kc = self.neighbor_index(n_ca, t);
-        self.tn[n_ca as usize][kc] = u;
+        self.tri[n_ca as usize].n[kc] = u;
         for (v, tri) in [(a, t), (b, t), (d, t), (c, u)] {
             if v != GHOST {
                 self.vt[v as usize] = tri;
@@ -543,16 +573,16 @@ impl Mesh2 {
     /// Whether the edge `k` of live finite triangle `t` is locally Delaunay (perturbed) or is
     /// constrained or on the hull.
     pub(crate) fn is_locally_delaunay(&self, t: u32, k: usize) -> bool {
-        if self.tc[t as usize] & (1 << k) != 0 {
+        if self.tri[t as usize].c & (1 << k) != 0 {
             return true;
         }
-        let u = self.tn[t as usize][k];
+        let u = self.tri[t as usize].n[k];
         if self.is_ghost(u) || self.is_ghost(t) {
             return true;
         }
         let ku = self.neighbor_index(u, t);
-        let d = self.tv[u as usize][ku];
-        let v = self.tv[t as usize];
+        let d = self.tri[u as usize].v[ku];
+        let v = self.tri[t as usize].v;
         incircle_sos(
             self.point(v[0]),
             self.point(v[1]),
@@ -561,9 +591,86 @@ impl Mesh2 {
         ) < 0
     }
 
+    /// Checks the mesh's combinatorial invariants (for tests and debugging): live neighbours that
+    /// point back across the same edge, constraint bits equal on both sides, ghosts only in
+    /// position 2, and a vertex-to-triangle map that points at live triangles holding the vertex.
+    #[cfg(test)]
+    pub(crate) fn check(&self) -> Result<(), String> {
+        for t in 0..self.tri.len() as u32 {
+            if !self.is_alive(t) {
+                continue;
+            }
+            let tr = self.tri[t as usize];
+            if tr.v[0] == GHOST || tr.v[1] == GHOST {
+                return Err(format!("ghost vertex out of place in {t}: {:?}", tr.v));
+            }
+            for k in 0..3 {
+                let nb = tr.n[k];
+                if nb as usize >= self.tri.len() || !self.is_alive(nb) {
+                    return Err(format!("triangle {t} edge {k}: dead neighbour {nb}"));
+                }
+                let Some(kn) = (0..3).find(|&j| self.tri[nb as usize].n[j] == t) else {
+                    return Err(format!("neighbour {nb} of {t} does not point back"));
+                };
+                let (u, w) = (tr.v[next(k)], tr.v[prev(k)]);
+                let nv = self.tri[nb as usize].v;
+                if nv[next(kn)] != w || nv[prev(kn)] != u {
+                    return Err(format!(
+                        "{t} {:?} and {nb} {nv:?} disagree on edge {k}",
+                        tr.v
+                    ));
+                }
+                if (tr.c >> k & 1) != (self.tri[nb as usize].c >> kn & 1) {
+                    return Err(format!("constraint bit differs across {t}/{nb}"));
+                }
+            }
+            if tr.v[2] != GHOST {
+                let [a, b, c] = tr.v.map(|v| &self.pts[v as usize]);
+                if orient2d(a, b, c) <= 0.0 {
+                    return Err(format!("triangle {t} {:?} not ccw", tr.v));
+                }
+            }
+        }
+        for (v, &t) in self.vt.iter().enumerate() {
+            if t == NONE {
+                continue;
+            }
+            if !self.is_alive(t) || !self.tri[t as usize].v.contains(&(v as u32)) {
+                return Err(format!("vt[{v}] = {t} is stale"));
+            }
+        }
+        Ok(())
+    }
+
     /// Number of live slots (for sizing per-triangle arrays).
     pub(crate) fn slots(&self) -> usize {
-        self.tv.len()
+        self.tri.len()
+    }
+
+    /// Restores the (constrained) Delaunay property by Lawson flips, starting from the edges
+    /// given as vertex pairs. Constrained and hull edges are never flipped.
+    pub(crate) fn legalize(&mut self, mut stack: Vec<(u32, u32)>) {
+        while let Some((a, b)) = stack.pop() {
+            let Some((t, k)) = self.find_edge(a, b) else {
+                continue;
+            };
+            if self.is_ghost(t) || self.is_locally_delaunay(t, k) {
+                continue;
+            }
+            let tv = self.tri[t as usize].v;
+            let (x, p, q) = (tv[k], tv[next(k)], tv[prev(k)]);
+            let u = self.tri[t as usize].n[k];
+            let d = self.tri[u as usize].v[self.neighbor_index(u, t)];
+            self.flip(t, k);
+            stack.extend([(x, p), (p, d), (d, q), (q, x)]);
+        }
+    }
+
+    /// Removes the last point added by [`Self::push_point`] (which must not be a vertex).
+    pub(crate) fn pop_point(&mut self) {
+        self.pts.pop();
+        self.vt.pop();
+        self.link.pop();
     }
 
     /// Appends a point that is not yet a vertex, returning its id.
@@ -594,7 +701,7 @@ impl Iterator for Star<'_> {
         let t = self.current;
         // Counter-clockwise around v: cross the edge (prev, v), which is opposite next(k).
         let k = self.mesh.index_of(t, self.v);
-        let nb = self.mesh.tn[t as usize][next(k)];
+        let nb = self.mesh.tri[t as usize].n[next(k)];
         self.current = nb;
         if nb == self.start || nb == NONE {
             self.done = true;

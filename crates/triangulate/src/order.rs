@@ -41,10 +41,13 @@ impl SplitMix64 {
     }
 }
 
-/// Position on the 2D Hilbert curve of order 32 of the cell `(x, y)`.
+/// Bits per axis of the 2D curve: 65 536² cells is ample for any point count we index.
+const BITS_2D: u32 = 16;
+
+/// Position on the 2D Hilbert curve of order 16 of the cell `(x, y)` (each below 2^16).
 fn hilbert_2d(mut x: u32, mut y: u32) -> u64 {
     let mut d: u64 = 0;
-    let mut s: u32 = 1 << 31;
+    let mut s: u32 = 1 << (BITS_2D - 1);
     while s > 0 {
         let rx = u32::from(x & s != 0);
         let ry = u32::from(y & s != 0);
@@ -52,8 +55,8 @@ fn hilbert_2d(mut x: u32, mut y: u32) -> u64 {
         // Rotate the quadrant so the curve stays continuous.
         if ry == 0 {
             if rx == 1 {
-                x = !x;
-                y = !y;
+                x = (1 << BITS_2D) - 1 - x;
+                y = (1 << BITS_2D) - 1 - y;
             }
             std::mem::swap(&mut x, &mut y);
         }
@@ -123,8 +126,9 @@ fn quantizer(lo: f64, hi: f64, levels: f64) -> impl Fn(f64) -> u32 {
 /// Hilbert keys of `points` relative to their bounding box.
 pub(crate) fn hilbert_keys_2d(points: &[[f64; 2]]) -> Vec<u64> {
     let (lo, hi) = bounding_box(points);
-    let qx = quantizer(lo[0], hi[0], 4_294_967_296.0);
-    let qy = quantizer(lo[1], hi[1], 4_294_967_296.0);
+    let levels = f64::from(1u32 << BITS_2D);
+    let qx = quantizer(lo[0], hi[0], levels);
+    let qy = quantizer(lo[1], hi[1], levels);
     let key = |p: &[f64; 2]| hilbert_2d(qx(p[0]), qy(p[1]));
     if points.len() >= PARALLEL_THRESHOLD {
         points.par_iter().map(key).collect()
@@ -197,12 +201,12 @@ fn multiscale_sort(items: &mut [(u64, u32)]) {
 
 /// The insertion order finer uses for a 2D point set: BRIO rounds along a Hilbert curve.
 pub fn insertion_order_2d(points: &[[f64; 2]]) -> Vec<u32> {
-    brio_order(&hilbert_keys_2d(points), 0x5eed_2d)
+    brio_order(&hilbert_keys_2d(points), 0x005e_ed2d)
 }
 
 /// The insertion order finer uses for a 3D point set: BRIO rounds along a Hilbert curve.
 pub fn insertion_order_3d(points: &[[f64; 3]]) -> Vec<u32> {
-    brio_order(&hilbert_keys_3d(points), 0x5eed_3d)
+    brio_order(&hilbert_keys_3d(points), 0x005e_ed3d)
 }
 
 #[cfg(test)]
@@ -214,7 +218,7 @@ mod tests {
         // The top bits of a 32-bit-per-axis curve restricted to a 4×4 corner visit cells in curve
         // order; check adjacency of consecutive cells on an 8×8 grid of scaled coordinates.
         let n = 8u32;
-        let shift = 32 - 3;
+        let shift = BITS_2D - 3;
         let mut cells: Vec<(u64, u32, u32)> = (0..n)
             .flat_map(|x| (0..n).map(move |y| (hilbert_2d(x << shift, y << shift), x, y)))
             .collect();

@@ -93,28 +93,54 @@ pub struct ValidationError(pub String);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn delaunay_2d(points: &[[f64; 2]]) -> Result<Triangulation2, Error> {
-    let (mesh, representative) = build_mesh(points)?;
-    Ok(Triangulation2::from_mesh(&mesh, representative))
+    let built = build_mesh(points)?;
+    Ok(Triangulation2::from_mesh(&built))
 }
 
-/// Builds the mutable mesh of `points`, returning it with the input → representative map.
-pub(crate) fn build_mesh(points: &[[f64; 2]]) -> Result<(Mesh2, Vec<u32>), Error> {
+/// A mesh built from input points, with the maps between its vertex ids and input indices.
+///
+/// The mesh numbers vertices in insertion order (so that vertices close in space are close in
+/// memory); `to_input[k]` is the input index of mesh vertex `k`.
+pub(crate) struct Built {
+    pub(crate) mesh: Mesh2,
+    /// Input index → input index of the point standing for it.
+    pub(crate) representative: Vec<u32>,
+    /// Mesh vertex id → input index.
+    pub(crate) to_input: Vec<u32>,
+}
+
+/// Builds the mutable mesh of `points`.
+pub(crate) fn build_mesh(points: &[[f64; 2]]) -> Result<Built, Error> {
     crate::check_points(points)?;
-    let order = insertion_order_2d(points);
-    let Some((a, b, c)) = initial_triangle(points, &order) else {
+    let to_input = insertion_order_2d(points);
+    let sorted: Vec<[f64; 2]> = to_input.iter().map(|&i| points[i as usize]).collect();
+    let Some((a, b, c)) = initial_triangle(&sorted) else {
         return Err(degeneracy_error(points));
     };
-    let mut representative: Vec<u32> = (0..points.len() as u32).collect();
-    let mut mesh = Mesh2::new(points.to_vec(), a, b, c);
-    for &i in &order {
-        if i == a || i == b || i == c {
+    let mut to_input = to_input;
+    let mut mesh = Mesh2::new(sorted, a, b, c);
+    let mut duplicates = Vec::new();
+    for k in 0..points.len() as u32 {
+        if k == a || k == b || k == c {
             continue;
         }
-        if let Inserted::Duplicate(v) = mesh.insert(i) {
-            representative[i as usize] = v;
+        if let Inserted::Duplicate(v) = mesh.insert(k) {
+            // The vertex stands for the first occurrence in input order.
+            if to_input[k as usize] < to_input[v as usize] {
+                to_input.swap(k as usize, v as usize);
+            }
+            duplicates.push((k, v));
         }
     }
-    Ok((mesh, representative))
+    let mut representative: Vec<u32> = (0..points.len() as u32).collect();
+    for (k, v) in duplicates {
+        representative[to_input[k as usize] as usize] = to_input[v as usize];
+    }
+    Ok(Built {
+        mesh,
+        representative,
+        to_input,
+    })
 }
 
 /// The error for a point set without a proper triangle: too few points, or all collinear.
@@ -141,14 +167,15 @@ fn degeneracy_error(points: &[[f64; 2]]) -> Error {
     }
 }
 
-/// First counter-clockwise proper triangle in insertion order, if any.
-fn initial_triangle(points: &[[f64; 2]], order: &[u32]) -> Option<(u32, u32, u32)> {
-    let &a = order.first()?;
-    let pa = &points[a as usize];
-    let &b = order.iter().find(|&&i| points[i as usize] != *pa)?;
+/// First counter-clockwise proper triangle of points in the given order, if any.
+fn initial_triangle(points: &[[f64; 2]]) -> Option<(u32, u32, u32)> {
+    let pa = points.first()?;
+    let a = 0;
+    let b = points.iter().position(|p| p != pa)? as u32;
     let pb = &points[b as usize];
-    for &c in order {
-        let o = orient2d(pa, pb, &points[c as usize]);
+    for (c, pc) in points.iter().enumerate() {
+        let c = c as u32;
+        let o = orient2d(pa, pb, pc);
         if o > 0.0 {
             return Some((a, b, c));
         }
@@ -160,35 +187,43 @@ fn initial_triangle(points: &[[f64; 2]], order: &[u32]) -> Option<(u32, u32, u32
 }
 
 impl Triangulation2 {
-    /// Compacts a mesh: finite triangles only, neighbours across the hull become [`NO_NEIGHBOR`].
-    pub(crate) fn from_mesh(mesh: &Mesh2, representative: Vec<u32>) -> Self {
+    /// Compacts a mesh: finite triangles only, neighbours across the hull become [`NO_NEIGHBOR`],
+    /// vertex ids mapped back to input indices.
+    pub(crate) fn from_mesh(built: &Built) -> Self {
+        let Built {
+            mesh,
+            representative,
+            to_input,
+        } = built;
         let slots = mesh.slots();
         let mut compact = vec![NO_NEIGHBOR; slots];
         let mut triangles = Vec::with_capacity(mesh.finite_count());
         for t in mesh.finite_triangles() {
             compact[t as usize] = triangles.len() as u32;
-            triangles.push(mesh.tv[t as usize]);
+            triangles.push(mesh.tri[t as usize].v.map(|v| to_input[v as usize]));
         }
         let mut neighbors = Vec::with_capacity(triangles.len());
         let mut constrained = Vec::with_capacity(triangles.len());
         for t in mesh.finite_triangles() {
-            let n = mesh.tn[t as usize];
+            let n = mesh.tri[t as usize].n;
             neighbors.push(n.map(|u| compact[u as usize]));
-            constrained.push(mesh.tc[t as usize]);
+            constrained.push(mesh.tri[t as usize].c);
         }
         let n = mesh.pts.len();
+        let mut points = vec![[0.0; 2]; n];
+        for (k, p) in mesh.pts.iter().enumerate() {
+            points[to_input[k] as usize] = *p;
+        }
         let mut vertex_triangle = vec![NO_NEIGHBOR; n];
         for (i, tri) in triangles.iter().enumerate() {
             for &v in tri {
                 vertex_triangle[v as usize] = i as u32;
             }
         }
-        let mut representative = representative;
-        representative.resize(n, 0);
+        let mut representative = representative.clone();
+        // Points added after the input (constraint crossings) stand for themselves.
+        representative.extend(representative.len() as u32..n as u32);
         for i in 0..n {
-            if representative[i] as usize >= n {
-                representative[i] = i as u32;
-            }
             let r = representative[i] as usize;
             if r != i {
                 vertex_triangle[i] = vertex_triangle[r];
@@ -200,8 +235,8 @@ impl Triangulation2 {
         if let Some(g0) = (0..slots as u32).find(|&t| mesh.is_alive(t) && mesh.is_ghost(t)) {
             let mut g = g0;
             loop {
-                hull.push(mesh.tv[g as usize][0]);
-                g = mesh.tn[g as usize][0];
+                hull.push(to_input[mesh.tri[g as usize].v[0] as usize]);
+                g = mesh.tri[g as usize].n[0];
                 if g == g0 {
                     break;
                 }
@@ -212,7 +247,7 @@ impl Triangulation2 {
             }
         }
         Triangulation2 {
-            points: mesh.pts.clone(),
+            points,
             representative,
             triangles,
             neighbors,
@@ -250,7 +285,7 @@ impl Triangulation2 {
     }
 
     /// The index of the point that stands for input point `i`: `i` itself, or for a duplicate the
-    /// earlier-inserted point with the same coordinates.
+    /// first point in input order with the same coordinates.
     pub fn representative(&self, i: u32) -> u32 {
         self.representative[i as usize]
     }
