@@ -40,9 +40,9 @@ use std::cmp::Ordering;
 use robust::{Coord, Coord3D};
 
 /// Largest coordinate magnitude for which every predicate here is exact (2^140 ≈ 1.4e42).
-pub const MAX_COORDINATE: f64 = 1.393_796_574_908_164e42;
+pub const MAX_COORDINATE: f64 = (1u128 << 127) as f64 * 8192.0;
 /// Smallest non-zero coordinate magnitude for which every predicate here is exact (2^-140).
-pub const MIN_COORDINATE: f64 = 7.174_648_137_343_063e-43;
+pub const MIN_COORDINATE: f64 = 1.0 / MAX_COORDINATE;
 
 /// Why a coordinate cannot be used by the exact predicates.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
