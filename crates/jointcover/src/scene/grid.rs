@@ -1,0 +1,105 @@
+//! A uniform grid over obstacle boxes, to find the few obstacles near a query point.
+
+use super::sweep::Aabb;
+
+/// Buckets of item indices per grid cell; an item is in every cell its box overlaps.
+#[derive(Debug, Clone)]
+pub struct Grid<const D: usize> {
+    origin: [f64; D],
+    cell: f64,
+    dims: [usize; D],
+    cells: Vec<Vec<u32>>,
+}
+
+impl<const D: usize> Grid<D> {
+    /// A grid over `bounds` with about one cell per item.
+    pub fn new(bounds: &Aabb<D>, boxes: &[Aabb<D>]) -> Self {
+        let extent: [f64; D] = std::array::from_fn(|k| (bounds.max[k] - bounds.min[k]).max(0.0));
+        let longest = extent.iter().copied().fold(0.0, f64::max);
+        let per_axis = (boxes.len().max(1) as f64).powf(1.0 / D as f64).ceil().clamp(1.0, 256.0);
+        let cell = if longest > 0.0 { longest / per_axis } else { 1.0 };
+        let dims: [usize; D] =
+            std::array::from_fn(|k| ((extent[k] / cell).ceil() as usize).clamp(1, 256));
+        let total: usize = dims.iter().product();
+        let mut grid = Grid {
+            origin: bounds.min,
+            cell,
+            dims,
+            cells: vec![Vec::new(); total],
+        };
+        for (i, b) in boxes.iter().enumerate() {
+            let (lo, hi) = grid.cell_range(&b.min, &b.max);
+            grid.for_cells(&lo, &hi, |c, cells| cells[c].push(i as u32));
+        }
+        grid
+    }
+
+    fn coord(&self, x: f64, k: usize) -> usize {
+        let c = ((x - self.origin[k]) / self.cell).floor();
+        if c.is_nan() || c < 0.0 {
+            0
+        } else {
+            (c as usize).min(self.dims[k] - 1)
+        }
+    }
+
+    fn cell_range(&self, lo: &[f64; D], hi: &[f64; D]) -> ([usize; D], [usize; D]) {
+        (
+            std::array::from_fn(|k| self.coord(lo[k], k)),
+            std::array::from_fn(|k| self.coord(hi[k], k)),
+        )
+    }
+
+    fn for_cells(&mut self, lo: &[usize; D], hi: &[usize; D], mut f: impl FnMut(usize, &mut Vec<Vec<u32>>)) {
+        let mut idx = *lo;
+        loop {
+            let mut flat = 0;
+            for k in (0..D).rev() {
+                flat = flat * self.dims[k] + idx[k];
+            }
+            f(flat, &mut self.cells);
+            let mut k = 0;
+            loop {
+                if k == D {
+                    return;
+                }
+                if idx[k] < hi[k] {
+                    idx[k] += 1;
+                    break;
+                }
+                idx[k] = lo[k];
+                k += 1;
+            }
+        }
+    }
+
+    /// Indices of items whose boxes may come within `tol` of `p`, sorted, without repeats.
+    pub fn near(&self, p: &[f64; D], tol: f64) -> Vec<u32> {
+        let lo: [f64; D] = std::array::from_fn(|k| p[k] - tol);
+        let hi: [f64; D] = std::array::from_fn(|k| p[k] + tol);
+        let (lo, hi) = self.cell_range(&lo, &hi);
+        let mut out = Vec::new();
+        let mut idx = lo;
+        loop {
+            let mut flat = 0;
+            for k in (0..D).rev() {
+                flat = flat * self.dims[k] + idx[k];
+            }
+            out.extend_from_slice(&self.cells[flat]);
+            let mut k = 0;
+            loop {
+                if k == D {
+                    out.sort_unstable();
+                    out.dedup();
+                    return out;
+                }
+                if idx[k] < hi[k] {
+                    idx[k] += 1;
+                    break;
+                }
+                idx[k] = lo[k];
+                k += 1;
+            }
+        }
+    }
+}
