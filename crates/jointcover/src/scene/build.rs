@@ -11,7 +11,7 @@ use super::mesh3::{self, MeshView, P3, triangle_boxes};
 use super::meshfile::read_mesh_file;
 use super::planar::{Planar, Polygon, WallSegment};
 use super::poly2::{self, P2, PolygonProblem};
-use super::shapes::{box_mesh, counter_clockwise, merge_vertices, prism_mesh, rectangle};
+use super::shapes::{box_mesh, compact, counter_clockwise, merge_vertices, prism_mesh, rectangle};
 use super::spatial::{Mesh, Spatial, WallRect};
 use super::sweep::{Aabb, sweep_pairs};
 use super::{
@@ -120,8 +120,9 @@ fn mesh_shape(verts: &[P3], tris: &[[u32; 3]], kind: ShapeKind) -> Result<Shape,
             ));
         }
     }
-    let (verts, tris) = merge_vertices(verts, tris);
-    let tris = mesh3::check_mesh(&verts, &tris)?;
+    let tris = merge_vertices(verts, tris);
+    let tris = mesh3::check_mesh(verts, &tris)?;
+    let (verts, tris) = compact(verts, &tris);
     Ok(Shape::Mesh(verts, tris, kind))
 }
 

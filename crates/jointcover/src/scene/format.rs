@@ -159,9 +159,15 @@ fn json_error(file: &str, text: &str, base: usize, within: Option<Within>, e: &s
 
 /// The name to call a raw obstacle or query by in messages: its `name` if readable, else `#k`.
 fn raw_name(raw: &RawValue, k: usize) -> String {
-    serde_json::from_str::<Value>(raw.get())
+    /// Reads only `name`, skipping everything else unchecked (so a bad number elsewhere in the
+    /// object does not hide the name).
+    #[derive(Deserialize)]
+    struct NameOnly {
+        name: Option<String>,
+    }
+    serde_json::from_str::<NameOnly>(raw.get())
         .ok()
-        .and_then(|v| v.get("name").and_then(|n| n.as_str()).map(str::to_string))
+        .and_then(|v| v.name)
         .unwrap_or_else(|| format!("#{}", k + 1))
 }
 

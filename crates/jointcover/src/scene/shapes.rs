@@ -56,31 +56,35 @@ pub fn box_mesh(lo: &P3, hi: &P3) -> (Vec<P3>, Vec<[u32; 3]>) {
     (verts, tris)
 }
 
-/// Merges vertices with equal coordinates (as mesh files repeat them per face), dropping unused
-/// ones; returns the new vertices and re-indexed triangles. Indices out of range are kept out of
-/// range (as `u32::MAX`) so that validation reports them.
-pub fn merge_vertices(verts: &[P3], tris: &[[u32; 3]]) -> (Vec<P3>, Vec<[u32; 3]>) {
+/// Makes vertices with equal coordinates (as mesh files repeat them per face) one: every index
+/// is replaced by the first index with the same position. The vertex list is unchanged, so
+/// messages can use the file's numbering. Indices must be in range.
+pub fn merge_vertices(verts: &[P3], tris: &[[u32; 3]]) -> Vec<[u32; 3]> {
     let key = |p: &P3| p.map(|x| if x == 0.0 { 0u64 } else { x.to_bits() });
-    let mut index: BTreeMap<[u64; 3], u32> = BTreeMap::new();
-    let mut out_verts = Vec::new();
-    let mut remap = vec![u32::MAX; verts.len()];
-    let out_tris = tris
+    let mut first: BTreeMap<[u64; 3], u32> = BTreeMap::new();
+    let canon: Vec<u32> = verts
         .iter()
-        .map(|t| {
-            t.map(|i| {
-                let Some(p) = verts.get(i as usize) else {
-                    return u32::MAX;
-                };
-                if remap[i as usize] == u32::MAX {
-                    let id = *index.entry(key(p)).or_insert_with(|| {
-                        out_verts.push(*p);
-                        (out_verts.len() - 1) as u32
-                    });
-                    remap[i as usize] = id;
-                }
-                remap[i as usize]
-            })
-        })
+        .enumerate()
+        .map(|(i, p)| *first.entry(key(p)).or_insert(i as u32))
         .collect();
-    (out_verts, out_tris)
+    tris.iter().map(|t| t.map(|i| canon[i as usize])).collect()
+}
+
+/// Drops vertices no triangle uses and renumbers the triangles, keeping the order.
+pub fn compact(verts: &[P3], tris: &[[u32; 3]]) -> (Vec<P3>, Vec<[u32; 3]>) {
+    let mut remap = vec![u32::MAX; verts.len()];
+    for t in tris {
+        for &i in t {
+            remap[i as usize] = 0;
+        }
+    }
+    let mut out = Vec::new();
+    for (i, r) in remap.iter_mut().enumerate() {
+        if *r == 0 {
+            *r = out.len() as u32;
+            out.push(verts[i]);
+        }
+    }
+    let tris = tris.iter().map(|t| t.map(|i| remap[i as usize])).collect();
+    (out, tris)
 }
