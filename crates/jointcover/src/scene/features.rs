@@ -20,7 +20,8 @@ pub struct FeatureSizes {
     /// The two obstacles at `min_gap`, lower id first.
     pub min_gap_between: Option<[ObstacleId; 2]>,
     /// Smallest feature of a single obstacle or wall: its shortest edge, or the smallest
-    /// distance between two parts of its boundary that share no vertex (a thin slot or plate).
+    /// distance between two parts of its boundary that share no vertex and face each other
+    /// (outward normals more than 120 degrees apart: a thin slot or plate).
     pub min_feature: f64,
     /// Length of the workspace box's diagonal.
     pub diameter: f64,
@@ -58,6 +59,21 @@ fn cross_min_d<const D: usize>(
         Some(best)
     });
     best
+}
+
+/// Whether two outward normals face each other (more than 120 degrees apart): parts of one
+/// boundary that bound a thin slab or slot, as opposed to neighbours around a corner.
+fn facing<const D: usize>(n1: &[f64; D], n2: &[f64; D]) -> bool {
+    let dot: f64 = (0..D).map(|k| n1[k] * n2[k]).sum();
+    let l1: f64 = (0..D).map(|k| n1[k] * n1[k]).sum::<f64>().sqrt();
+    let l2: f64 = (0..D).map(|k| n2[k] * n2[k]).sum::<f64>().sqrt();
+    dot < -0.5 * l1 * l2
+}
+
+fn normal(t: &[&[f64; 3]; 3]) -> [f64; 3] {
+    let u = [t[1][0] - t[0][0], t[1][1] - t[0][1], t[1][2] - t[0][2]];
+    let v = [t[2][0] - t[0][0], t[2][1] - t[0][1], t[2][2] - t[0][2]];
+    [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]]
 }
 
 fn touching_set(pairs: &[[ObstacleId; 2]]) -> BTreeSet<[ObstacleId; 2]> {
@@ -110,7 +126,12 @@ pub(crate) fn planar(g: &Planar) -> FeatureSizes {
             if !adjacent && edges[i].distance(&edges[j]) < best {
                 let (a, b) = p.edge(i);
                 let (c, d) = p.edge(j);
-                best = best.min(segment_segment2_2d(&a, &b, &c, &d).sqrt());
+                // Outward normals of counter-clockwise edges: (dy, -dx).
+                let n1 = [b[1] - a[1], a[0] - b[0]];
+                let n2 = [d[1] - c[1], c[0] - d[0]];
+                if facing(&n1, &n2) {
+                    best = best.min(segment_segment2_2d(&a, &b, &c, &d).sqrt());
+                }
             }
             Some(best)
         });
@@ -196,7 +217,9 @@ pub(crate) fn spatial(g: &Spatial) -> FeatureSizes {
             if !shares && boxes[i].distance(&boxes[j]) < best {
                 let a = ti.map(|k| &m.vertices[k as usize]);
                 let b = tj.map(|k| &m.vertices[k as usize]);
-                best = best.min(triangle_triangle2(&a, &b).sqrt());
+                if facing(&normal(&a), &normal(&b)) {
+                    best = best.min(triangle_triangle2(&a, &b).sqrt());
+                }
             }
             Some(best)
         });
