@@ -14,11 +14,26 @@
 
 /// `(name, JSON text)` of every bundled scene, in a fixed order.
 pub const SCENES: &[(&str, &str)] = &[
-    ("box-room-3d", include_str!("../scenes/box-room-3d.scene.json")),
-    ("box-room-2d", include_str!("../scenes/box-room-2d.scene.json")),
-    ("two-pillars-3d", include_str!("../scenes/two-pillars-3d.scene.json")),
-    ("three-boxes-3d", include_str!("../scenes/three-boxes-3d.scene.json")),
-    ("random-polygons-2d", include_str!("../scenes/random-polygons-2d.scene.json")),
+    (
+        "box-room-3d",
+        include_str!("../scenes/box-room-3d.scene.json"),
+    ),
+    (
+        "box-room-2d",
+        include_str!("../scenes/box-room-2d.scene.json"),
+    ),
+    (
+        "two-pillars-3d",
+        include_str!("../scenes/two-pillars-3d.scene.json"),
+    ),
+    (
+        "three-boxes-3d",
+        include_str!("../scenes/three-boxes-3d.scene.json"),
+    ),
+    (
+        "random-polygons-2d",
+        include_str!("../scenes/random-polygons-2d.scene.json"),
+    ),
     ("maze-2d", include_str!("../scenes/maze-2d.scene.json")),
 ];
 

@@ -1,5 +1,8 @@
 //! Every bundled scene loads, validates, and has the features it is there to show.
 
+// Tests may unwrap (clippy.toml allows it inside #[test] functions, not in their helpers).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use finer_jointcover::bundled;
 use finer_jointcover::scene::{Containment, Geometry, ObstacleId, Scene};
 
@@ -12,7 +15,9 @@ fn load(name: &str) -> Scene {
 }
 
 fn id(scene: &Scene, name: &str) -> ObstacleId {
-    scene.id_of(name).unwrap_or_else(|| panic!("no obstacle {name}"))
+    scene
+        .id_of(name)
+        .unwrap_or_else(|| panic!("no obstacle {name}"))
 }
 
 fn touch(scene: &Scene, a: &str, b: &str) -> bool {
@@ -26,9 +31,20 @@ fn every_bundled_scene_loads_with_robot_queries_and_description() {
     for (name, text) in bundled::SCENES {
         assert!(Scene::problems(text, None).is_empty(), "{name}");
         let scene = load(name);
-        let kind = scene.robot.as_ref().and_then(|r| r.get("kind")).and_then(|k| k.as_str());
-        assert!(matches!(kind, Some("point") | Some("disc")), "{name}: robot {kind:?}");
-        let description = scene.meta.get("description").and_then(|d| d.as_str()).unwrap_or("");
+        let kind = scene
+            .robot
+            .as_ref()
+            .and_then(|r| r.get("kind"))
+            .and_then(|k| k.as_str());
+        assert!(
+            matches!(kind, Some("point") | Some("disc")),
+            "{name}: robot {kind:?}"
+        );
+        let description = scene
+            .meta
+            .get("description")
+            .and_then(|d| d.as_str())
+            .unwrap_or("");
         assert!(description.len() > 40, "{name}: description");
         assert!(!scene.queries.is_empty(), "{name}: queries");
         // Every query end is a free point of the workspace, of the scene's dimension.
@@ -92,11 +108,30 @@ fn box_room_box_stands_on_the_floor_below_the_ceiling() {
     };
     let q = &scene.queries[0];
     // Start and goal on opposite sides of the box in x.
-    assert!(q.start[0] < g.meshes[0].vertices.iter().map(|v| v[0]).fold(f64::MAX, f64::min));
-    assert!(q.goal[0] > g.meshes[0].vertices.iter().map(|v| v[0]).fold(f64::MIN, f64::max));
+    assert!(
+        q.start[0]
+            < g.meshes[0]
+                .vertices
+                .iter()
+                .map(|v| v[0])
+                .fold(f64::MAX, f64::min)
+    );
+    assert!(
+        q.goal[0]
+            > g.meshes[0]
+                .vertices
+                .iter()
+                .map(|v| v[0])
+                .fold(f64::MIN, f64::max)
+    );
     let scene2 = load("box-room-2d");
     assert_eq!(scene2.dim(), 2);
-    assert!(scene2.touching().iter().all(|p| !p.contains(&ObstacleId(1))));
+    assert!(
+        scene2
+            .touching()
+            .iter()
+            .all(|p| !p.contains(&ObstacleId(1)))
+    );
 }
 
 #[test]
@@ -126,7 +161,11 @@ fn random_polygons_are_simple_some_concave_none_touching() {
         .filter(|p| {
             let n = p.vertices.len();
             (0..n).any(|i| {
-                let (a, b, c) = (p.vertices[i], p.vertices[(i + 1) % n], p.vertices[(i + 2) % n]);
+                let (a, b, c) = (
+                    p.vertices[i],
+                    p.vertices[(i + 1) % n],
+                    p.vertices[(i + 2) % n],
+                );
                 (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) < 0.0
             })
         })
@@ -134,7 +173,11 @@ fn random_polygons_are_simple_some_concave_none_touching() {
     assert!(concave >= 3, "{concave} concave");
     // No obstacle touches another obstacle or a wall: only wall-wall contacts remain.
     let n = g.polygons.len() as u32;
-    assert!(scene.touching().iter().all(|p| p[0].0 > n), "{:?}", scene.touching());
+    assert!(
+        scene.touching().iter().all(|p| p[0].0 > n),
+        "{:?}",
+        scene.touching()
+    );
     // Each polygon's vertices are on its own boundary and no other.
     for p in &g.polygons {
         for v in &p.vertices {

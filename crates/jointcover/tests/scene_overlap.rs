@@ -1,6 +1,9 @@
 //! Exact overlap and touching decisions: touching obstacles are accepted (and recorded), any
 //! interior intersection is rejected, in every degenerate configuration.
 
+// Tests may unwrap (clippy.toml allows it inside #[test] functions, not in their helpers).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use finer_jointcover::scene::{ObstacleId, Scene, SceneError};
 
 /// Loads a 2D scene (bounds [-10, 10]^2, no walls) with two polygons named A and B.
@@ -71,7 +74,11 @@ fn shared_edge_from_outside_is_touching() {
 #[test]
 fn shared_edge_from_inside_is_overlap() {
     // A small square inside, sharing part of the bottom edge.
-    case2(SQUARE, "[[0.5, 0], [1.5, 0], [1.5, 1], [0.5, 1]]", Rel::Overlap);
+    case2(
+        SQUARE,
+        "[[0.5, 0], [1.5, 0], [1.5, 1], [0.5, 1]]",
+        Rel::Overlap,
+    );
     // Sharing a whole edge and two half edges (a half of the square).
     case2(SQUARE, "[[0, 0], [2, 0], [2, 1], [0, 1]]", Rel::Overlap);
     // A triangle whose edges all lie on the square's boundary or its diagonal.
@@ -80,10 +87,18 @@ fn shared_edge_from_inside_is_overlap() {
 
 #[test]
 fn containment_and_identity_are_overlap() {
-    case2(SQUARE, "[[0.5, 0.5], [1.5, 0.5], [1.5, 1.5], [0.5, 1.5]]", Rel::Overlap);
+    case2(
+        SQUARE,
+        "[[0.5, 0.5], [1.5, 0.5], [1.5, 1.5], [0.5, 1.5]]",
+        Rel::Overlap,
+    );
     case2(SQUARE, SQUARE, Rel::Overlap);
     // Same square, other starting vertex and extra collinear vertices.
-    case2(SQUARE, "[[2, 2], [0, 2], [0, 1], [0, 0], [1, 0], [2, 0]]", Rel::Overlap);
+    case2(
+        SQUARE,
+        "[[2, 2], [0, 2], [0, 1], [0, 0], [1, 0], [2, 0]]",
+        Rel::Overlap,
+    );
     // A diamond inscribed in the square: all its vertices on the square's edges.
     case2(SQUARE, "[[1, 0], [2, 1], [1, 2], [0, 1]]", Rel::Overlap);
 }
@@ -112,7 +127,11 @@ fn concave_pockets() {
     // Slightly too wide: overlap.
     case2(u, "[[0.9, 1], [2, 1], [2, 3], [0.9, 3]]", Rel::Overlap);
     // Apart inside the slot.
-    case2(u, "[[1.2, 1.5], [1.8, 1.5], [1.8, 2.5], [1.2, 2.5]]", Rel::Apart);
+    case2(
+        u,
+        "[[1.2, 1.5], [1.8, 1.5], [1.8, 2.5], [1.2, 2.5]]",
+        Rel::Apart,
+    );
 }
 
 #[test]
@@ -173,12 +192,25 @@ fn tetrahedron_inscribed_in_a_cube_overlaps() {
 #[test]
 fn prisms_and_concave_notches() {
     // An L-shaped prism with a box sitting in its notch, touching both inner faces.
-    let l = r#""prism": {"polygon": [[0, 0], [3, 0], [3, 1], [1, 1], [1, 3], [0, 3]], "z": [0, 2]}"#;
-    assert_eq!(rel(pair3(l, &cube([1.0, 1.0, 0.0], [2.0, 2.0, 2.0]))), Rel::Touch);
-    assert_eq!(rel(pair3(l, &cube([1.0, 1.0, 0.0], [2.0, 2.0, 3.0]))), Rel::Touch);
-    assert_eq!(rel(pair3(l, &cube([0.5, 0.5, 0.5], [2.0, 2.0, 1.0]))), Rel::Overlap);
+    let l =
+        r#""prism": {"polygon": [[0, 0], [3, 0], [3, 1], [1, 1], [1, 3], [0, 3]], "z": [0, 2]}"#;
+    assert_eq!(
+        rel(pair3(l, &cube([1.0, 1.0, 0.0], [2.0, 2.0, 2.0]))),
+        Rel::Touch
+    );
+    assert_eq!(
+        rel(pair3(l, &cube([1.0, 1.0, 0.0], [2.0, 2.0, 3.0]))),
+        Rel::Touch
+    );
+    assert_eq!(
+        rel(pair3(l, &cube([0.5, 0.5, 0.5], [2.0, 2.0, 1.0]))),
+        Rel::Overlap
+    );
     // A box on top of the L.
-    assert_eq!(rel(pair3(l, &cube([0.0, 0.0, 2.0], [3.0, 3.0, 3.0]))), Rel::Touch);
+    assert_eq!(
+        rel(pair3(l, &cube([0.0, 0.0, 2.0], [3.0, 3.0, 3.0]))),
+        Rel::Touch
+    );
     // A wedge resting its edge on a box's top face.
     let wedge = r#""prism": {"polygon": [[0.5, 0], [1.5, 0], [1.0, 1]], "z": [-1, 1]}"#;
     let top = cube([-1.0, -2.0, -1.0], [3.0, 0.0, 1.0]);

@@ -2,6 +2,9 @@
 //! oracle; random non-overlapping layouts always load, and adding an overlapping box always
 //! fails naming it. Case counts follow `PROPTEST_CASES` (default 256).
 
+// Tests may unwrap (clippy.toml allows it inside #[test] functions, not in their helpers).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use finer_jointcover::scene::{ObstacleId, Scene, SceneError};
 use proptest::prelude::*;
 
@@ -48,7 +51,13 @@ fn box3() -> impl Strategy<Value = ([i32; 3], [i32; 3])> {
 
 /// A box as a polygon: sheared by `x += shear * y` (exact on small integers, keeps every
 /// relation), started at vertex `start`, maybe clockwise, maybe with a collinear midpoint.
-fn polygon(b: &([i32; 2], [i32; 2]), shear: i32, start: usize, clockwise: bool, mid: bool) -> String {
+fn polygon(
+    b: &([i32; 2], [i32; 2]),
+    shear: i32,
+    start: usize,
+    clockwise: bool,
+    mid: bool,
+) -> String {
     let (lo, hi) = (b.0, b.1);
     let mut v: Vec<[f64; 2]> = vec![
         [lo[0] as f64, lo[1] as f64],

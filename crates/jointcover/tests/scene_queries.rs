@@ -1,9 +1,14 @@
 //! The geometry queries the joint cover uses: ids and walls, point in obstacle, boundaries at a
 //! point, distances, feature sizes, and mesh files.
 
+// Tests may unwrap (clippy.toml allows it inside #[test] functions, not in their helpers).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use std::path::Path;
 
-use finer_jointcover::scene::{Containment, Geometry, ObstacleId, Planar, Scene, ShapeKind, Spatial, WallsMode};
+use finer_jointcover::scene::{
+    Containment, Geometry, ObstacleId, Planar, Scene, ShapeKind, Spatial, WallsMode,
+};
 
 fn planar(text: &str) -> (Scene, Planar) {
     let s = Scene::from_json_str(text, None).unwrap_or_else(|e| panic!("{e}"));
@@ -35,7 +40,18 @@ fn ids_names_and_walls_2d() {
     assert_eq!(s.walls, WallsMode::Split);
     assert_eq!(s.obstacle_count(), 7);
     let names: Vec<&str> = (1..=7).map(|i| s.name(ObstacleId(i)).unwrap()).collect();
-    assert_eq!(names, ["A", "B", "C", "wall-x-min", "wall-x-max", "wall-y-min", "wall-y-max"]);
+    assert_eq!(
+        names,
+        [
+            "A",
+            "B",
+            "C",
+            "wall-x-min",
+            "wall-x-max",
+            "wall-y-min",
+            "wall-y-max"
+        ]
+    );
     assert_eq!(s.id_of("wall-y-max"), Some(ObstacleId(7)));
     assert_eq!(g.polygons[1].shape, ShapeKind::Box);
     // Walls run counter-clockwise around the box.
@@ -65,9 +81,16 @@ fn walls_single_and_none() {
     let (s, g) = planar(&single);
     assert_eq!(s.obstacle_count(), 4);
     assert_eq!(g.walls.len(), 4);
-    assert!(g.walls.iter().all(|w| w.id == ObstacleId(4) && w.name == "walls"));
+    assert!(
+        g.walls
+            .iter()
+            .all(|w| w.id == ObstacleId(4) && w.name == "walls")
+    );
     assert_eq!(g.boundaries_at(&[0.0, 0.0]), vec![ObstacleId(4)]);
-    assert_eq!(g.boundaries_at(&[4.0, 0.0]), vec![ObstacleId(2), ObstacleId(4)]);
+    assert_eq!(
+        g.boundaries_at(&[4.0, 0.0]),
+        vec![ObstacleId(2), ObstacleId(4)]
+    );
     let none = ROOM2.replace("\"obstacles\"", "\"walls\": \"none\", \"obstacles\"");
     let (s, g) = planar(&none);
     assert_eq!(s.obstacle_count(), 3);
@@ -82,9 +105,18 @@ fn point_queries_2d() {
     assert_eq!(g.containment(a, &[2.0, 2.0]), Containment::Inside);
     assert_eq!(g.containment(a, &[3.0, 2.0]), Containment::Boundary);
     assert_eq!(g.containment(a, &[3.5, 2.0]), Containment::Outside);
-    assert_eq!(g.containment(ObstacleId(4), &[0.0, 3.0]), Containment::Boundary);
-    assert_eq!(g.containment(ObstacleId(4), &[0.1, 3.0]), Containment::Outside);
-    assert_eq!(g.containment(ObstacleId(99), &[2.0, 2.0]), Containment::Outside);
+    assert_eq!(
+        g.containment(ObstacleId(4), &[0.0, 3.0]),
+        Containment::Boundary
+    );
+    assert_eq!(
+        g.containment(ObstacleId(4), &[0.1, 3.0]),
+        Containment::Outside
+    );
+    assert_eq!(
+        g.containment(ObstacleId(99), &[2.0, 2.0]),
+        Containment::Outside
+    );
     assert_eq!(g.obstacle_at(&[2.0, 2.0]), Some(a));
     assert_eq!(g.obstacle_at(&[4.0, 1.0]), Some(b));
     assert_eq!(g.obstacle_at(&[8.0, 4.0]), Some(c));
@@ -95,12 +127,21 @@ fn point_queries_2d() {
     assert_eq!(g.boundaries_at(&[3.0, 2.5]), vec![a, b]);
     assert_eq!(g.boundaries_at(&[3.0, 3.0]), vec![a]);
     assert_eq!(g.boundaries_at(&[5.0, 0.0]), vec![b, ObstacleId(6)]);
-    assert_eq!(g.boundaries_at(&[10.0, 6.0]), vec![ObstacleId(5), ObstacleId(7)]);
+    assert_eq!(
+        g.boundaries_at(&[10.0, 6.0]),
+        vec![ObstacleId(5), ObstacleId(7)]
+    );
     assert!(g.boundaries_at(&[6.0, 3.0]).is_empty());
     // Exact: one ulp off an edge is off it.
-    assert_eq!(g.boundaries_at(&[3.0f64.next_up(), 3.0]), Vec::<ObstacleId>::new());
+    assert_eq!(
+        g.boundaries_at(&[3.0f64.next_up(), 3.0]),
+        Vec::<ObstacleId>::new()
+    );
     assert_eq!(g.boundaries_near(&[3.0f64.next_up(), 3.0], 1e-9), vec![a]);
-    assert_eq!(g.boundaries_near(&[5.05, 0.05], 0.1), vec![b, ObstacleId(6)]);
+    assert_eq!(
+        g.boundaries_near(&[5.05, 0.05], 0.1),
+        vec![b, ObstacleId(6)]
+    );
     // Distances.
     assert_eq!(g.distance(a, &[2.0, 2.0]), 0.0);
     assert!((g.distance(a, &[0.0, 2.0]) - 1.0).abs() < 1e-12);
@@ -149,7 +190,17 @@ fn ids_walls_and_contacts_3d() {
     let (s, g) = spatial(ROOM3, None);
     assert_eq!(s.obstacle_count(), 9);
     let names: Vec<&str> = (4..=9).map(|i| s.name(ObstacleId(i)).unwrap()).collect();
-    assert_eq!(names, ["wall-x-min", "wall-x-max", "wall-y-min", "wall-y-max", "wall-z-min", "wall-z-max"]);
+    assert_eq!(
+        names,
+        [
+            "wall-x-min",
+            "wall-x-max",
+            "wall-y-min",
+            "wall-y-max",
+            "wall-z-min",
+            "wall-z-max"
+        ]
+    );
     let floor = s.id_of("wall-z-min").unwrap();
     let ceiling = s.id_of("wall-z-max").unwrap();
     let t = s.touching();
@@ -166,9 +217,17 @@ fn ids_walls_and_contacts_3d() {
             [c[1][0] - c[0][0], c[1][1] - c[0][1], c[1][2] - c[0][2]],
             [c[2][0] - c[0][0], c[2][1] - c[0][1], c[2][2] - c[0][2]],
         );
-        let n = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
+        let n = [
+            u[1] * v[2] - u[2] * v[1],
+            u[2] * v[0] - u[0] * v[2],
+            u[0] * v[1] - u[1] * v[0],
+        ];
         let to_centre = [5.0 - c[0][0], 3.0 - c[0][1], 2.0 - c[0][2]];
-        assert!(n[0] * to_centre[0] + n[1] * to_centre[1] + n[2] * to_centre[2] > 0.0, "{}", w.name);
+        assert!(
+            n[0] * to_centre[0] + n[1] * to_centre[1] + n[2] * to_centre[2] > 0.0,
+            "{}",
+            w.name
+        );
         assert_eq!(w.min[w.side.axis], w.max[w.side.axis]);
     }
     // Meshes are closed and outward: positive volume equal to the shape's.
@@ -184,7 +243,11 @@ fn ids_walls_and_contacts_3d() {
             / 6.0
     };
     assert!((volume(&g.meshes[0]) - 4.0).abs() < 1e-9);
-    assert!((volume(&g.meshes[2]) - 1.5 * 3.0).abs() < 1e-9, "{}", volume(&g.meshes[2]));
+    assert!(
+        (volume(&g.meshes[2]) - 1.5 * 3.0).abs() < 1e-9,
+        "{}",
+        volume(&g.meshes[2])
+    );
     assert_eq!(g.meshes[2].triangles.len(), 2 * 3 + 2 * 5);
 }
 
@@ -193,20 +256,38 @@ fn point_queries_3d() {
     let (_, g) = spatial(ROOM3, None);
     let (pillar, shelf, tent) = (ObstacleId(1), ObstacleId(2), ObstacleId(3));
     assert_eq!(g.containment(pillar, &[2.5, 2.5, 2.0]), Containment::Inside);
-    assert_eq!(g.containment(pillar, &[3.0, 2.5, 2.0]), Containment::Boundary);
-    assert_eq!(g.containment(pillar, &[2.5, 2.5, 4.0]), Containment::Boundary);
-    assert_eq!(g.containment(pillar, &[3.1, 2.5, 2.0]), Containment::Outside);
+    assert_eq!(
+        g.containment(pillar, &[3.0, 2.5, 2.0]),
+        Containment::Boundary
+    );
+    assert_eq!(
+        g.containment(pillar, &[2.5, 2.5, 4.0]),
+        Containment::Boundary
+    );
+    assert_eq!(
+        g.containment(pillar, &[3.1, 2.5, 2.0]),
+        Containment::Outside
+    );
     // The tent's notch (concave prism) is outside it.
     assert_eq!(g.containment(tent, &[7.0, 2.5, 0.5]), Containment::Outside);
     assert_eq!(g.containment(tent, &[7.0, 1.5, 0.5]), Containment::Inside);
     assert_eq!(g.containment(tent, &[7.0, 2.0, 0.5]), Containment::Boundary);
     assert_eq!(g.obstacle_at(&[4.0, 2.5, 1.1]), Some(shelf));
     assert_eq!(g.obstacle_at(&[5.0, 2.5, 1.1]), None);
-    assert_eq!(g.containment(ObstacleId(8), &[5.0, 3.0, 0.0]), Containment::Boundary);
+    assert_eq!(
+        g.containment(ObstacleId(8), &[5.0, 3.0, 0.0]),
+        Containment::Boundary
+    );
     // Contact of shelf and pillar: both; pillar on the floor: pillar and floor.
     assert_eq!(g.boundaries_at(&[3.0, 2.5, 1.1]), vec![pillar, shelf]);
-    assert_eq!(g.boundaries_at(&[2.5, 2.5, 0.0]), vec![pillar, ObstacleId(8)]);
-    assert_eq!(g.boundaries_at(&[2.0, 2.0, 4.0]), vec![pillar, ObstacleId(9)]);
+    assert_eq!(
+        g.boundaries_at(&[2.5, 2.5, 0.0]),
+        vec![pillar, ObstacleId(8)]
+    );
+    assert_eq!(
+        g.boundaries_at(&[2.0, 2.0, 4.0]),
+        vec![pillar, ObstacleId(9)]
+    );
     // Sample points computed in floating point: a tolerance recovers the contact.
     let p = [3.0 + 1e-13, 2.2 + (2.8 - 2.2) / 3.0, 1.0 + 0.2 / 7.0];
     assert!(g.boundaries_at(&p).is_empty());
@@ -264,8 +345,14 @@ fn obj_and_stl_files_load_the_same_cube() {
         assert_eq!(m.vertices.len(), 8, "{text}");
         assert_eq!(m.triangles.len(), 12);
         assert_eq!(m.shape, ShapeKind::MeshFile);
-        assert_eq!(g.containment(ObstacleId(1), &[2.5, 2.5, 2.5]), Containment::Inside);
-        assert_eq!(g.containment(ObstacleId(1), &[2.5, 2.5, 3.0]), Containment::Boundary);
+        assert_eq!(
+            g.containment(ObstacleId(1), &[2.5, 2.5, 2.5]),
+            Containment::Inside
+        );
+        assert_eq!(
+            g.containment(ObstacleId(1), &[2.5, 2.5, 3.0]),
+            Containment::Boundary
+        );
         // The lid sits on the cube: face contact.
         assert!(s.touching().contains(&[ObstacleId(1), ObstacleId(2)]));
         // Outward after loading, whatever the file's orientation.
@@ -295,10 +382,22 @@ fn a_hollow_mesh_keeps_its_cavity() {
                 ]
             })
             .collect();
-        let quads = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+        let quads = [
+            [0, 2, 3, 1],
+            [4, 5, 7, 6],
+            [0, 1, 5, 4],
+            [2, 6, 7, 3],
+            [0, 4, 6, 2],
+            [1, 3, 7, 5],
+        ];
         let t: Vec<[usize; 3]> = quads
             .iter()
-            .flat_map(|q| [[q[0] + base, q[1] + base, q[2] + base], [q[0] + base, q[2] + base, q[3] + base]])
+            .flat_map(|q| {
+                [
+                    [q[0] + base, q[1] + base, q[2] + base],
+                    [q[0] + base, q[2] + base, q[3] + base],
+                ]
+            })
             .collect();
         (v, t)
     };
@@ -313,16 +412,26 @@ fn a_hollow_mesh_keeps_its_cavity() {
         serde_json::to_string(&t).unwrap()
     );
     let (_, g) = spatial(&text, None);
-    assert_eq!(g.containment(ObstacleId(1), &[1.5, 1.5, 1.5]), Containment::Inside);
-    assert_eq!(g.containment(ObstacleId(1), &[2.5, 2.5, 2.5]), Containment::Outside);
-    assert_eq!(g.containment(ObstacleId(1), &[2.0, 2.5, 2.5]), Containment::Boundary);
+    assert_eq!(
+        g.containment(ObstacleId(1), &[1.5, 1.5, 1.5]),
+        Containment::Inside
+    );
+    assert_eq!(
+        g.containment(ObstacleId(1), &[2.5, 2.5, 2.5]),
+        Containment::Outside
+    );
+    assert_eq!(
+        g.containment(ObstacleId(1), &[2.0, 2.5, 2.5]),
+        Containment::Boundary
+    );
     let m = &g.meshes[0];
     let volume: f64 = m
         .triangles
         .iter()
         .map(|t| {
             let [a, b, c] = t.map(|i| m.vertices[i as usize]);
-            a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])
+            a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
+                + a[2] * (b[0] * c[1] - b[1] * c[0])
         })
         .sum::<f64>()
         / 6.0;
@@ -333,9 +442,15 @@ fn a_hollow_mesh_keeps_its_cavity() {
 fn numbers_are_read_exactly() {
     // Decimal strings must give the correctly rounded double, or exact decisions are made on
     // other numbers than the user wrote.
-    let text = ROOM2.replace("[7, 3], [9, 3], [8, 5]", "[7, 3], [9, 3], [8, 4.999999999999999]");
+    let text = ROOM2.replace(
+        "[7, 3], [9, 3], [8, 5]",
+        "[7, 3], [9, 3], [8, 4.999999999999999]",
+    );
     let (_, g) = planar(&text);
-    assert_eq!(g.polygons[2].vertices[2][1], "4.999999999999999".parse::<f64>().unwrap());
+    assert_eq!(
+        g.polygons[2].vertices[2][1],
+        "4.999999999999999".parse::<f64>().unwrap()
+    );
     let x: f64 = "2.0000000000000004".parse().unwrap();
     let text = ROOM2.replace("[1, 1], [1, 4]", "[1, 1], [1, 2.0000000000000004], [1, 4]");
     let (_, g) = planar(&text);

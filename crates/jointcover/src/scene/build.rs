@@ -62,7 +62,7 @@ fn simple_polygon(vertices: &[[f64; 2]], what: &str) -> Result<Vec<P2>, Problem>
             ProblemKind::TooFewVertices,
             format!("{what} needs at least 3 vertices, this one has {n}"),
         )),
-        Err(PolygonProblem::Repeated(i, j)) if j == 0 => Err((
+        Err(PolygonProblem::Repeated(i, 0)) => Err((
             ProblemKind::RepeatedVertex,
             format!(
                 "{what}: the last vertex ({}) repeats the first; do not close the polygon",
@@ -71,7 +71,10 @@ fn simple_polygon(vertices: &[[f64; 2]], what: &str) -> Result<Vec<P2>, Problem>
         )),
         Err(PolygonProblem::Repeated(i, j)) => Err((
             ProblemKind::RepeatedVertex,
-            format!("{what}: vertices {i} and {j} are the same point {}", fmt_point(&vertices[i])),
+            format!(
+                "{what}: vertices {i} and {j} are the same point {}",
+                fmt_point(&vertices[i])
+            ),
         )),
         Err(PolygonProblem::Crossing(i, j)) => Err((
             ProblemKind::SelfIntersecting,
@@ -89,12 +92,15 @@ fn box_corners(b: &format::BoxSpec, dim: usize) -> Result<(Vec<f64>, Vec<f64>), 
         if v.len() != dim {
             return Err((
                 ProblemKind::WrongLength,
-                format!("box {label} has {} coordinates, the scene has dim {dim}", v.len()),
+                format!(
+                    "box {label} has {} coordinates, the scene has dim {dim}",
+                    v.len()
+                ),
             ));
         }
     }
     check_numbers("box coordinate", b.min.iter().chain(&b.max))?;
-    for k in 0..dim {
+    for (k, axis) in AXES.iter().enumerate().take(dim) {
         if b.min[k] >= b.max[k] {
             return Err((
                 ProblemKind::EmptyBox,
@@ -102,7 +108,7 @@ fn box_corners(b: &format::BoxSpec, dim: usize) -> Result<(Vec<f64>, Vec<f64>), 
                     "box min {} is not below max {} in {}",
                     fmt_point(&b.min),
                     fmt_point(&b.max),
-                    AXES[k]
+                    axis
                 ),
             ));
         }
@@ -116,7 +122,10 @@ fn mesh_shape(verts: &[P3], tris: &[[u32; 3]], kind: ShapeKind) -> Result<Shape,
         if let Some(&i) = t.iter().find(|&&i| i as usize >= verts.len()) {
             return Err((
                 ProblemKind::DegenerateTriangle,
-                format!("triangle {k} uses vertex {i}, but there are {} vertices", verts.len()),
+                format!(
+                    "triangle {k} uses vertex {i}, but there are {} vertices",
+                    verts.len()
+                ),
             ));
         }
     }
@@ -168,7 +177,10 @@ fn obstacle_shape(o: &ObstacleSpec, dim: usize, base_dir: &Path) -> Result<Shape
         if dim != 2 {
             return Err(wrong_dim("polygon", 2));
         }
-        return Ok(Shape::Polygon(simple_polygon(p, "polygon")?, ShapeKind::Polygon));
+        return Ok(Shape::Polygon(
+            simple_polygon(p, "polygon")?,
+            ShapeKind::Polygon,
+        ));
     }
     if let Some(b) = &o.box_ {
         let (lo, hi) = box_corners(b, dim)?;
@@ -188,7 +200,10 @@ fn obstacle_shape(o: &ObstacleSpec, dim: usize, base_dir: &Path) -> Result<Shape
         if p.z[0] >= p.z[1] {
             return Err((
                 ProblemKind::EmptyBox,
-                format!("prism z {}: the bottom must be below the top", fmt_point(&p.z)),
+                format!(
+                    "prism z {}: the bottom must be below the top",
+                    fmt_point(&p.z)
+                ),
             ));
         }
         let (v, t) = prism_mesh(&poly, p.z[0], p.z[1]).ok_or((
@@ -256,14 +271,18 @@ fn touches_side<const D: usize>(verts: &[[f64; D]], bounds: &Aabb<D>, side: Side
 }
 
 fn outside<const D: usize>(verts: &[[f64; D]], bounds: &Aabb<D>) -> Option<String> {
-    verts.iter().enumerate().find(|(_, v)| !bounds.contains(v)).map(|(i, v)| {
-        format!(
-            "vertex {i} {} is outside the bounds {} to {}",
-            fmt_point(&v[..]),
-            fmt_point(&bounds.min[..]),
-            fmt_point(&bounds.max[..])
-        )
-    })
+    verts
+        .iter()
+        .enumerate()
+        .find(|(_, v)| !bounds.contains(v))
+        .map(|(i, v)| {
+            format!(
+                "vertex {i} {} is outside the bounds {} to {}",
+                fmt_point(&v[..]),
+                fmt_point(&bounds.min[..]),
+                fmt_point(&bounds.max[..])
+            )
+        })
 }
 
 /// Parses and validates; all problems found, in file order.
@@ -381,18 +400,18 @@ pub(crate) fn build(text: &str, origin: Option<&Path>) -> Result<Scene, Vec<Scen
     // Overlaps and contacts between obstacles (only those whose shapes are valid).
     let mut touching: BTreeSet<[ObstacleId; 2]> = BTreeSet::new();
     let id = |i: usize| ObstacleId(i as u32 + 1);
-    let mut overlap = |i: usize, j: usize, rel: PairRelation, errors: &mut Vec<SceneError>| match rel
-    {
-        PairRelation::Disjoint => {}
-        PairRelation::Touching => {
-            touching.insert([id(i), id(j)]);
-        }
-        PairRelation::Overlapping => errors.push(SceneError::Overlap {
-            file: file.clone(),
-            first: parsed.obstacles[i].name.clone(),
-            second: parsed.obstacles[j].name.clone(),
-        }),
-    };
+    let mut overlap =
+        |i: usize, j: usize, rel: PairRelation, errors: &mut Vec<SceneError>| match rel {
+            PairRelation::Disjoint => {}
+            PairRelation::Touching => {
+                touching.insert([id(i), id(j)]);
+            }
+            PairRelation::Overlapping => errors.push(SceneError::Overlap {
+                file: file.clone(),
+                first: parsed.obstacles[i].name.clone(),
+                second: parsed.obstacles[j].name.clone(),
+            }),
+        };
     let valid: Vec<usize> = (0..n).filter(|&i| shapes[i].is_some()).collect();
     if dim == 2 {
         let polys: Vec<&Vec<P2>> = valid
@@ -422,7 +441,10 @@ pub(crate) fn build(text: &str, origin: Option<&Path>) -> Result<Scene, Vec<Scen
             .collect();
         let tri_boxes: Vec<Vec<Aabb<3>>> =
             meshes.iter().map(|(v, t)| triangle_boxes(v, t)).collect();
-        let boxes: Vec<Aabb<3>> = meshes.iter().map(|(v, _)| Aabb::of_points(v.iter())).collect();
+        let boxes: Vec<Aabb<3>> = meshes
+            .iter()
+            .map(|(v, _)| Aabb::of_points(v.iter()))
+            .collect();
         let view = |k: usize| MeshView {
             verts: meshes[k].0,
             tris: meshes[k].1,
@@ -452,7 +474,9 @@ pub(crate) fn build(text: &str, origin: Option<&Path>) -> Result<Scene, Vec<Scen
         }
         for (label, v) in [("start", &q.start), ("goal", &q.goal)] {
             if let Some((k, x)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-                errors.push(query_error(format!("{label} coordinate {k} is {x}, not a finite number")));
+                errors.push(query_error(format!(
+                    "{label} coordinate {k} is {x}, not a finite number"
+                )));
             }
         }
     }
@@ -474,8 +498,12 @@ pub(crate) fn build(text: &str, origin: Option<&Path>) -> Result<Scene, Vec<Scen
     }
     touching.extend(wall_contacts(&pieces));
     let touching: Vec<[ObstacleId; 2]> = touching.into_iter().collect();
-    let names: BTreeMap<usize, &str> =
-        parsed.obstacles.iter().enumerate().map(|(i, o)| (i, o.name.as_str())).collect();
+    let names: BTreeMap<usize, &str> = parsed
+        .obstacles
+        .iter()
+        .enumerate()
+        .map(|(i, o)| (i, o.name.as_str()))
+        .collect();
     let geometry = build_geometry(dim, shapes, &names, &pieces, bounds2, bounds3, touching);
     let ParsedScene {
         walls,

@@ -4,11 +4,11 @@
 
 use std::collections::BTreeSet;
 
+use super::ObstacleId;
 use super::distance::{point_segment2, segment_segment2_2d, triangle_triangle2};
 use super::planar::Planar;
 use super::spatial::Spatial;
 use super::sweep::{Aabb, sweep_pairs};
-use super::ObstacleId;
 
 /// Sizes from which the default resolution is derived. Floating point (they choose a
 /// resolution; no decision depends on them).
@@ -73,7 +73,11 @@ fn facing<const D: usize>(n1: &[f64; D], n2: &[f64; D]) -> bool {
 fn normal(t: &[&[f64; 3]; 3]) -> [f64; 3] {
     let u = [t[1][0] - t[0][0], t[1][1] - t[0][1], t[1][2] - t[0][2]];
     let v = [t[2][0] - t[0][0], t[2][1] - t[0][1], t[2][2] - t[0][2]];
-    [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]]
+    [
+        u[1] * v[2] - u[2] * v[1],
+        u[2] * v[0] - u[0] * v[2],
+        u[0] * v[1] - u[1] * v[0],
+    ]
 }
 
 fn touching_set(pairs: &[[ObstacleId; 2]]) -> BTreeSet<[ObstacleId; 2]> {
@@ -97,7 +101,11 @@ pub(crate) fn planar(g: &Planar) -> FeatureSizes {
         feature = feature.min(super::distance::dist2(&w.a, &w.b).sqrt());
         for v in &g.walls[i + 1..] {
             if v.id != w.id && !touch(&touching, w.id, v.id) {
-                gap.offer(segment_segment2_2d(&w.a, &w.b, &v.a, &v.b).sqrt(), w.id, v.id);
+                gap.offer(
+                    segment_segment2_2d(&w.a, &w.b, &v.a, &v.b).sqrt(),
+                    w.id,
+                    v.id,
+                );
             }
         }
         for p in &g.polygons {
@@ -163,11 +171,20 @@ pub(crate) fn planar(g: &Planar) -> FeatureSizes {
     finish(best, between, feature, g.bounds.diagonal())
 }
 
-fn finish(best: f64, between: Option<[ObstacleId; 2]>, feature: f64, diameter: f64) -> FeatureSizes {
+fn finish(
+    best: f64,
+    between: Option<[ObstacleId; 2]>,
+    feature: f64,
+    diameter: f64,
+) -> FeatureSizes {
     FeatureSizes {
         min_gap: best.is_finite().then_some(best),
         min_gap_between: if best.is_finite() { between } else { None },
-        min_feature: if feature.is_finite() { feature } else { diameter },
+        min_feature: if feature.is_finite() {
+            feature
+        } else {
+            diameter
+        },
         diameter,
     }
 }
@@ -187,7 +204,14 @@ pub(crate) fn spatial(g: &Spatial) -> FeatureSizes {
         }
         for v in &g.walls[i + 1..] {
             if v.id != w.id && !touch(&touching, w.id, v.id) {
-                let d = Aabb { min: w.min, max: w.max }.distance(&Aabb { min: v.min, max: v.max });
+                let d = Aabb {
+                    min: w.min,
+                    max: w.max,
+                }
+                .distance(&Aabb {
+                    min: v.min,
+                    max: v.max,
+                });
                 gap.offer(d, w.id, v.id);
             }
         }
@@ -205,7 +229,10 @@ pub(crate) fn spatial(g: &Spatial) -> FeatureSizes {
     for (mi, m) in g.meshes.iter().enumerate() {
         for t in &m.triangles {
             for e in 0..3 {
-                let (a, b) = (m.vertices[t[e] as usize], m.vertices[t[(e + 1) % 3] as usize]);
+                let (a, b) = (
+                    m.vertices[t[e] as usize],
+                    m.vertices[t[(e + 1) % 3] as usize],
+                );
                 feature = feature.min(super::distance::dist2(&a, &b).sqrt());
             }
         }

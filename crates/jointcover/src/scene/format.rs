@@ -127,7 +127,10 @@ pub struct ParsedScene {
 fn line_column(text: &str, offset: usize) -> (usize, usize) {
     let before = &text[..offset.min(text.len())];
     let line = before.matches('\n').count() + 1;
-    let column = before.rfind('\n').map_or(before.len(), |nl| before.len() - nl - 1) + 1;
+    let column = before
+        .rfind('\n')
+        .map_or(before.len(), |nl| before.len() - nl - 1)
+        + 1;
     (line, column)
 }
 
@@ -143,11 +146,21 @@ fn tidy(e: &serde_json::Error) -> String {
     msg
 }
 
-fn json_error(file: &str, text: &str, base: usize, within: Option<Within>, e: &serde_json::Error) -> SceneError {
+fn json_error(
+    file: &str,
+    text: &str,
+    base: usize,
+    within: Option<Within>,
+    e: &serde_json::Error,
+) -> SceneError {
     // serde_json's position is relative to the slice it parsed, which starts at byte `base`.
     let (bl, bc) = line_column(text, base);
     let (l, c) = (e.line().max(1), e.column().max(1));
-    let (line, column) = if l == 1 { (bl, bc + c - 1) } else { (bl + l - 1, c) };
+    let (line, column) = if l == 1 {
+        (bl, bc + c - 1)
+    } else {
+        (bl + l - 1, c)
+    };
     SceneError::Json {
         file: file.to_string(),
         line,
@@ -176,7 +189,8 @@ fn raw_name(raw: &RawValue, k: usize) -> String {
 pub fn parse(file: &str, text: &str) -> Result<ParsedScene, Vec<SceneError>> {
     let top: SceneFile<'_> =
         serde_json::from_str(text).map_err(|e| vec![json_error(file, text, 0, None, &e)])?;
-    let offset_of = |raw: &RawValue| (raw.get().as_ptr() as usize).saturating_sub(text.as_ptr() as usize);
+    let offset_of =
+        |raw: &RawValue| (raw.get().as_ptr() as usize).saturating_sub(text.as_ptr() as usize);
     let mut errors = Vec::new();
     let mut obstacles = Vec::with_capacity(top.obstacles.len());
     for (k, raw) in top.obstacles.iter().enumerate() {
@@ -228,7 +242,11 @@ mod tests {
         let text = "{\"format\": \"finer-scene/1\", \"dim\": 2,\n \"bounds\": {\"min\": [0, 0], \"max\": [1, 1]},\n \"obstacles\": [\n  {\"name\": \"A\",\n   \"colour\": 3}\n ]}";
         let errs = parse("s.json", text).err().unwrap();
         let SceneError::Json {
-            line, column, within, message, ..
+            line,
+            column,
+            within,
+            message,
+            ..
         } = &errs[0]
         else {
             panic!("{errs:?}")

@@ -16,8 +16,15 @@ impl<const D: usize> Grid<D> {
     pub fn new(bounds: &Aabb<D>, boxes: &[Aabb<D>]) -> Self {
         let extent: [f64; D] = std::array::from_fn(|k| (bounds.max[k] - bounds.min[k]).max(0.0));
         let longest = extent.iter().copied().fold(0.0, f64::max);
-        let per_axis = (boxes.len().max(1) as f64).powf(1.0 / D as f64).ceil().clamp(1.0, 256.0);
-        let cell = if longest > 0.0 { longest / per_axis } else { 1.0 };
+        let per_axis = (boxes.len().max(1) as f64)
+            .powf(1.0 / D as f64)
+            .ceil()
+            .clamp(1.0, 256.0);
+        let cell = if longest > 0.0 {
+            longest / per_axis
+        } else {
+            1.0
+        };
         let dims: [usize; D] =
             std::array::from_fn(|k| ((extent[k] / cell).ceil() as usize).clamp(1, 256));
         let total: usize = dims.iter().product();
@@ -50,7 +57,12 @@ impl<const D: usize> Grid<D> {
         )
     }
 
-    fn for_cells(&mut self, lo: &[usize; D], hi: &[usize; D], mut f: impl FnMut(usize, &mut Vec<Vec<u32>>)) {
+    fn for_cells(
+        &mut self,
+        lo: &[usize; D],
+        hi: &[usize; D],
+        mut f: impl FnMut(usize, &mut Vec<Vec<u32>>),
+    ) {
         let mut idx = *lo;
         loop {
             let mut flat = 0;

@@ -151,16 +151,16 @@ impl QueryPoint<'_> {
 }
 
 /// Ray directions tried in turn by [`point_in_mesh`]; a direction is abandoned when the ray
-/// meets an edge or vertex exactly. Irrational-looking components keep exact hits rare.
+/// meets an edge or vertex exactly. Random unit vectors (fixed) keep exact hits rare.
 const DIRECTIONS: [P3; 8] = [
-    [0.573_218_91, 0.612_384_07, 0.544_601_29],
-    [-0.693_147_18, 0.301_029_99, 0.654_032_83],
-    [0.141_421_36, -0.707_106_78, 0.692_820_32],
-    [0.866_025_40, 0.377_964_47, -0.327_326_83],
-    [-0.408_248_29, -0.534_522_48, -0.740_656_34],
-    [0.235_702_26, 0.942_809_04, 0.235_702_26],
-    [-0.912_870_93, 0.182_574_19, 0.365_148_37],
-    [0.267_261_24, -0.267_261_24, -0.925_820_10],
+    [-0.79054048, -0.16506441, 0.58974528],
+    [0.22683540, 0.95210028, -0.20506282],
+    [-0.90681998, -0.19929977, -0.37142581],
+    [-0.56599511, 0.63539479, 0.52528373],
+    [0.87825674, 0.18650994, -0.44031710],
+    [-0.68878948, 0.70676557, 0.16140474],
+    [-0.52746519, 0.63258780, 0.56710947],
+    [0.22203769, 0.13848005, 0.96515415],
 ];
 
 /// Exact point-in-mesh for a closed, non-self-intersecting triangle mesh (any orientation):
@@ -179,7 +179,9 @@ pub fn point_in_mesh(
     } else {
         1e-9 * (bbox.diagonal() + approx.iter().map(|x| x.abs()).sum::<f64>())
     };
-    let near = |b: &Aabb<3>| (0..3).all(|k| b.min[k] - slack <= approx[k] && approx[k] <= b.max[k] + slack);
+    let near = |b: &Aabb<3>| {
+        (0..3).all(|k| b.min[k] - slack <= approx[k] && approx[k] <= b.max[k] + slack)
+    };
     if !near(bbox) {
         return Containment::Outside;
     }
@@ -295,11 +297,11 @@ fn plane_cut(s: &[i8; 3]) -> ([(usize, usize); 2], usize) {
     for i in 0..3 {
         if s[i] == 0 {
             // A corner on the plane: pair it with any corner off the plane.
-            if let Some(j) = (0..3).find(|&j| s[j] != 0) {
-                if n < 2 {
-                    out[n] = if s[j] > 0 { (j, i) } else { (i, j) };
-                    n += 1;
-                }
+            if let Some(j) = (0..3).find(|&j| s[j] != 0)
+                && n < 2
+            {
+                out[n] = if s[j] > 0 { (j, i) } else { (i, j) };
+                n += 1;
             }
         }
     }
@@ -410,7 +412,8 @@ pub fn tri_tri(a: &[&P3; 3], b: &[&P3; 3]) -> TriContact {
 /// Whether closed convex cones at `v` spanned by counter-clockwise `(u1, w1)` and `(u2, w2)`
 /// share a direction.
 fn cones_share_direction(v: &P2, u1: &P2, w1: &P2, u2: &P2, w2: &P2) -> bool {
-    let in_cone = |u: &P2, w: &P2, r: &P2| poly2::orient(v, u, r) >= 0 && poly2::orient(v, r, w) >= 0;
+    let in_cone =
+        |u: &P2, w: &P2, r: &P2| poly2::orient(v, u, r) >= 0 && poly2::orient(v, r, w) >= 0;
     in_cone(u1, w1, u2) || in_cone(u1, w1, w2) || in_cone(u2, w2, u1) || in_cone(u2, w2, w1)
 }
 
@@ -450,15 +453,21 @@ fn triangles_conflict(verts: &[P3], t1: &[u32; 3], t2: &[u32; 3]) -> bool {
             }
         }
         2 => {
-            let x = (0..3).find(|&k| !shared.iter().any(|s| s.0 == k)).unwrap_or(0);
-            let y = (0..3).find(|&k| !shared.iter().any(|s| s.1 == k)).unwrap_or(0);
+            let x = (0..3)
+                .find(|&k| !shared.iter().any(|s| s.0 == k))
+                .unwrap_or(0);
+            let y = (0..3)
+                .find(|&k| !shared.iter().any(|s| s.1 == k))
+                .unwrap_or(0);
             let (u, w) = (a[shared[0].0], a[shared[1].0]);
             if orient3(u, w, a[x], b[y]) != 0 {
                 return false;
             }
             let (axis, _) = dominant_axis(a[0], a[1], a[2]);
             let (pu, pw) = (project(u, axis), project(w, axis));
-            poly2::orient(&pu, &pw, &project(a[x], axis)) * poly2::orient(&pu, &pw, &project(b[y], axis)) > 0
+            poly2::orient(&pu, &pw, &project(a[x], axis))
+                * poly2::orient(&pu, &pw, &project(b[y], axis))
+                > 0
         }
         _ => true,
     }
@@ -498,7 +507,10 @@ pub fn check_mesh(verts: &[P3], tris: &[[u32; 3]]) -> Result<Vec<[u32; 3]>, (Pro
         if let Some(&i) = t.iter().find(|&&i| i as usize >= verts.len()) {
             return Err((
                 ProblemKind::DegenerateTriangle,
-                format!("triangle {k} uses vertex {i}, but there are {} vertices", verts.len()),
+                format!(
+                    "triangle {k} uses vertex {i}, but there are {} vertices",
+                    verts.len()
+                ),
             ));
         }
         if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
@@ -520,7 +532,10 @@ pub fn check_mesh(verts: &[P3], tris: &[[u32; 3]]) -> Result<Vec<[u32; 3]>, (Pro
     for (k, t) in tris.iter().enumerate() {
         for e in 0..3 {
             let (u, v) = (t[e], t[(e + 1) % 3]);
-            edges.entry((u.min(v), u.max(v))).or_default().push((k, u < v));
+            edges
+                .entry((u.min(v), u.max(v)))
+                .or_default()
+                .push((k, u < v));
         }
     }
     for (&(u, v), uses) in &edges {
@@ -567,14 +582,9 @@ pub fn check_mesh(verts: &[P3], tris: &[[u32; 3]]) -> Result<Vec<[u32; 3]>, (Pro
         };
         let mut cur = first;
         let mut steps = 0;
-        loop {
-            match fan.get(&cur) {
-                Some(&next) => {
-                    cur = next;
-                    steps += 1;
-                }
-                None => break,
-            }
+        while let Some(&next) = fan.get(&cur) {
+            cur = next;
+            steps += 1;
             if cur == first || steps > fan.len() {
                 break;
             }
@@ -582,7 +592,9 @@ pub fn check_mesh(verts: &[P3], tris: &[[u32; 3]]) -> Result<Vec<[u32; 3]>, (Pro
         if steps != fan.len() {
             return Err((
                 ProblemKind::NonManifold,
-                format!("the mesh is not manifold at vertex {v}: its triangles form more than one fan"),
+                format!(
+                    "the mesh is not manifold at vertex {v}: its triangles form more than one fan"
+                ),
             ));
         }
     }
@@ -630,7 +642,10 @@ pub fn check_mesh(verts: &[P3], tris: &[[u32; 3]]) -> Result<Vec<[u32; 3]>, (Pro
                 .filter(|(_, other)| {
                     let sub: Vec<[u32; 3]> = other.iter().map(|&t| tris[t]).collect();
                     let sub_boxes: Vec<Aabb<3>> = other.iter().map(|&t| boxes[t]).collect();
-                    let bbox = sub_boxes.iter().skip(1).fold(sub_boxes[0], |a, b| a.union(b));
+                    let bbox = sub_boxes
+                        .iter()
+                        .skip(1)
+                        .fold(sub_boxes[0], |a, b| a.union(b));
                     point_in_mesh(verts, &sub, &sub_boxes, &bbox, QueryPoint::At(probe))
                         == Containment::Inside
                 })

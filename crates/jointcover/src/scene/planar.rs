@@ -67,7 +67,10 @@ impl Planar {
         walls: Vec<WallSegment>,
         touching: Vec<[ObstacleId; 2]>,
     ) -> Self {
-        let boxes: Vec<Aabb<2>> = polygons.iter().map(|p| Aabb::of_points(&p.vertices)).collect();
+        let boxes: Vec<Aabb<2>> = polygons
+            .iter()
+            .map(|p| Aabb::of_points(&p.vertices))
+            .collect();
         let grid = Grid::new(&bounds, &boxes);
         Planar {
             bounds,
@@ -81,19 +84,28 @@ impl Planar {
 
     /// Number of obstacle ids, walls included.
     pub fn obstacle_count(&self) -> usize {
-        self.walls.iter().map(|w| w.id.0 as usize).max().unwrap_or(self.polygons.len())
+        self.walls
+            .iter()
+            .map(|w| w.id.0 as usize)
+            .max()
+            .unwrap_or(self.polygons.len())
     }
 
     /// The name of an obstacle or wall.
     pub fn name(&self, id: ObstacleId) -> Option<&str> {
         self.polygon(id).map(|p| p.name.as_str()).or_else(|| {
-            self.walls.iter().find(|w| w.id == id).map(|w| w.name.as_str())
+            self.walls
+                .iter()
+                .find(|w| w.id == id)
+                .map(|w| w.name.as_str())
         })
     }
 
     /// The polygon with this id (`None` for walls and unknown ids).
     pub fn polygon(&self, id: ObstacleId) -> Option<&Polygon> {
-        (id.0 as usize).checked_sub(1).and_then(|i| self.polygons.get(i))
+        (id.0 as usize)
+            .checked_sub(1)
+            .and_then(|i| self.polygons.get(i))
     }
 
     /// Where `p` is relative to obstacle `id`. Exact. Walls have no interior: a point on a wall
@@ -105,7 +117,11 @@ impl Planar {
             }
             return point_in_polygon(&poly.vertices, p);
         }
-        if self.walls.iter().any(|w| w.id == id && on_segment(&w.a, &w.b, p)) {
+        if self
+            .walls
+            .iter()
+            .any(|w| w.id == id && on_segment(&w.a, &w.b, p))
+        {
             Containment::Boundary
         } else {
             Containment::Outside
@@ -132,7 +148,12 @@ impl Planar {
             .map(|i| ObstacleId(i + 1))
             .filter(|&id| self.containment(id, p) == Containment::Boundary)
             .collect();
-        out.extend(self.walls.iter().filter(|w| on_segment(&w.a, &w.b, p)).map(|w| w.id));
+        out.extend(
+            self.walls
+                .iter()
+                .filter(|w| on_segment(&w.a, &w.b, p))
+                .map(|w| w.id),
+        );
         out.sort_unstable();
         out.dedup();
         out

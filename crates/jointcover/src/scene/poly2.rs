@@ -19,7 +19,10 @@ pub fn orient(a: &P2, b: &P2, c: &P2) -> i8 {
 /// Whether `p` lies in the closed axis box spanned by `a` and `b`.
 #[inline]
 fn in_span(a: &P2, b: &P2, p: &P2) -> bool {
-    a[0].min(b[0]) <= p[0] && p[0] <= a[0].max(b[0]) && a[1].min(b[1]) <= p[1] && p[1] <= a[1].max(b[1])
+    a[0].min(b[0]) <= p[0]
+        && p[0] <= a[0].max(b[0])
+        && a[1].min(b[1]) <= p[1]
+        && p[1] <= a[1].max(b[1])
 }
 
 /// Whether `p` lies on the closed segment `ab`.
@@ -415,7 +418,11 @@ pub fn ear_clip(poly: &[P2]) -> Option<Vec<[u32; 3]>> {
         let mut clipped = false;
         for step in 0..m {
             let k = (start + step) % m;
-            let (ip, ic, inx) = (remaining[(k + m - 1) % m], remaining[k], remaining[(k + 1) % m]);
+            let (ip, ic, inx) = (
+                remaining[(k + m - 1) % m],
+                remaining[k],
+                remaining[(k + 1) % m],
+            );
             let (a, b, c) = (&poly[ip], &poly[ic], &poly[inx]);
             if orient(a, b, c) <= 0 {
                 continue;
@@ -478,25 +485,48 @@ mod tests {
     fn simplicity() {
         assert!(check_simple(&square(0.0, 0.0, 1.0, 1.0)).is_ok());
         let bow = vec![[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]];
-        assert!(matches!(check_simple(&bow), Err(PolygonProblem::Crossing(..))));
+        assert!(matches!(
+            check_simple(&bow),
+            Err(PolygonProblem::Crossing(..))
+        ));
         let flat = vec![[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]];
         assert!(check_simple(&flat).is_err());
         let spike = vec![[0.0, 0.0], [2.0, 0.0], [1.0, 0.0], [1.0, 1.0]];
         assert!(check_simple(&spike).is_err());
         let collinear_ok = vec![[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [2.0, 1.0]];
         assert!(check_simple(&collinear_ok).is_ok());
-        let touch = vec![[0.0, 0.0], [4.0, 0.0], [2.0, 2.0], [4.0, 4.0], [0.0, 4.0], [2.0, 2.0]];
+        let touch = vec![
+            [0.0, 0.0],
+            [4.0, 0.0],
+            [2.0, 2.0],
+            [4.0, 4.0],
+            [0.0, 4.0],
+            [2.0, 2.0],
+        ];
         assert!(check_simple(&touch).is_err());
     }
 
     #[test]
     fn ear_clipping_covers_the_area() {
-        let poly = vec![[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [2.0, 1.0], [0.0, 4.0], [0.0, 2.0]];
+        let poly = vec![
+            [0.0, 0.0],
+            [4.0, 0.0],
+            [4.0, 4.0],
+            [2.0, 1.0],
+            [0.0, 4.0],
+            [0.0, 2.0],
+        ];
         let t = ear_clip(&poly).unwrap();
         assert_eq!(t.len(), poly.len() - 2);
         let area: f64 = t
             .iter()
-            .map(|t| orient2d(&poly[t[0] as usize], &poly[t[1] as usize], &poly[t[2] as usize]))
+            .map(|t| {
+                orient2d(
+                    &poly[t[0] as usize],
+                    &poly[t[1] as usize],
+                    &poly[t[2] as usize],
+                )
+            })
             .sum();
         let expected: f64 = (0..poly.len())
             .map(|i| {

@@ -8,7 +8,12 @@ use super::poly2::{self, P2};
 
 /// The counter-clockwise rectangle `[lo, hi]`.
 pub fn rectangle(lo: &P2, hi: &P2) -> Vec<P2> {
-    vec![[lo[0], lo[1]], [hi[0], lo[1]], [hi[0], hi[1]], [lo[0], hi[1]]]
+    vec![
+        [lo[0], lo[1]],
+        [hi[0], lo[1]],
+        [hi[0], hi[1]],
+        [lo[0], hi[1]],
+    ]
 }
 
 /// The counter-clockwise form of a simple polygon (reversed if it was clockwise).

@@ -111,7 +111,10 @@ impl Spatial {
         walls: Vec<WallRect>,
         touching: Vec<[ObstacleId; 2]>,
     ) -> Self {
-        let boxes: Vec<Aabb<3>> = meshes.iter().map(|m| Aabb::of_points(&m.vertices)).collect();
+        let boxes: Vec<Aabb<3>> = meshes
+            .iter()
+            .map(|m| Aabb::of_points(&m.vertices))
+            .collect();
         let tri_boxes = meshes
             .iter()
             .map(|m| triangle_boxes(&m.vertices, &m.triangles))
@@ -120,7 +123,11 @@ impl Spatial {
         let distance_meshes = meshes
             .iter()
             .map(|m| {
-                let v = m.vertices.iter().map(|p| Vector::new(p[0], p[1], p[2])).collect();
+                let v = m
+                    .vertices
+                    .iter()
+                    .map(|p| Vector::new(p[0], p[1], p[2]))
+                    .collect();
                 TriMesh::new(v, m.triangles.clone()).ok()
             })
             .collect();
@@ -138,19 +145,28 @@ impl Spatial {
 
     /// Number of obstacle ids, walls included.
     pub fn obstacle_count(&self) -> usize {
-        self.walls.iter().map(|w| w.id.0 as usize).max().unwrap_or(self.meshes.len())
+        self.walls
+            .iter()
+            .map(|w| w.id.0 as usize)
+            .max()
+            .unwrap_or(self.meshes.len())
     }
 
     /// The name of an obstacle or wall.
     pub fn name(&self, id: ObstacleId) -> Option<&str> {
         self.mesh(id).map(|m| m.name.as_str()).or_else(|| {
-            self.walls.iter().find(|w| w.id == id).map(|w| w.name.as_str())
+            self.walls
+                .iter()
+                .find(|w| w.id == id)
+                .map(|w| w.name.as_str())
         })
     }
 
     /// The mesh with this id (`None` for walls and unknown ids).
     pub fn mesh(&self, id: ObstacleId) -> Option<&Mesh> {
-        (id.0 as usize).checked_sub(1).and_then(|i| self.meshes.get(i))
+        (id.0 as usize)
+            .checked_sub(1)
+            .and_then(|i| self.meshes.get(i))
     }
 
     /// Where `p` is relative to obstacle `id`. Exact (point in closed mesh by exact ray
@@ -212,7 +228,12 @@ impl Spatial {
             .map(|i| ObstacleId(i + 1))
             .filter(|&id| self.boundary_distance(id, p) <= tol)
             .collect();
-        out.extend(self.walls.iter().filter(|w| w.distance(p) <= tol).map(|w| w.id));
+        out.extend(
+            self.walls
+                .iter()
+                .filter(|w| w.distance(p) <= tol)
+                .map(|w| w.id),
+        );
         out.sort_unstable();
         out.dedup();
         out

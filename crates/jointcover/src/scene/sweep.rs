@@ -18,9 +18,9 @@ impl<const D: usize> Aabb<D> {
             max: [f64::NEG_INFINITY; D],
         };
         for p in points {
-            for k in 0..D {
-                b.min[k] = b.min[k].min(p[k]);
-                b.max[k] = b.max[k].max(p[k]);
+            for (k, &x) in p.iter().enumerate() {
+                b.min[k] = b.min[k].min(x);
+                b.max[k] = b.max[k].max(x);
             }
         }
         b
@@ -51,8 +51,8 @@ impl<const D: usize> Aabb<D> {
     /// Euclidean distance from `p` to the box (0 inside).
     pub fn distance_to_point(&self, p: &[f64; D]) -> f64 {
         let mut s = 0.0;
-        for k in 0..D {
-            let gap = (self.min[k] - p[k]).max(p[k] - self.max[k]);
+        for (k, &x) in p.iter().enumerate() {
+            let gap = (self.min[k] - x).max(x - self.max[k]);
             if gap > 0.0 {
                 s += gap * gap;
             }
