@@ -14,7 +14,97 @@
 //!   point queries and feature sizes.
 //! * [`bundled`]: the small scenes shipped with finer (box in a room, the paper's two pillars,
 //!   three boxes with a narrow gap, random polygons, a maze).
+//! * [`decompose`]: the joint cover [`JointCover`] of a scene — boundary samples, a constrained
+//!   (2D) or conforming (3D) Delaunay triangulation, free cells grouped into labelled regions by
+//!   Algorithm `algorithm:joint-cover`, [`Portal`]s, the region complex `S_W`
+//!   ([`RegionComplex`]) and the obstacle adjacency complex `G_A` ([`ObstacleGraph`]).
 #![deny(missing_docs)]
 
 pub mod bundled;
+mod build2;
+mod cover;
+mod graph;
+pub mod label;
+pub mod mesh;
+mod regions;
+mod sample2;
 pub mod scene;
+
+pub use cover::{JointCover, ObstacleInfo, Portal, PortalId, Region, RegionId, Stats};
+pub use graph::{Crossing, ObstacleGraph, RegionComplex};
+pub use label::RegionLabel;
+
+use scene::{Geometry, Scene, SceneError};
+
+/// Why a decomposition failed.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum CoverError {
+    /// The scene is invalid.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// The resolution is not a positive finite number.
+    #[error("resolution {0} is not a positive finite number")]
+    BadResolution(f64),
+    /// The resolution would need too many sample points.
+    #[error("resolution {resolution} needs about {points} sample points, more than finer allows; use a coarser --resolution")]
+    ResolutionTooFine {
+        /// The resolution asked for.
+        resolution: f64,
+        /// Estimated number of samples.
+        points: usize,
+    },
+    /// The triangulation failed.
+    #[error("triangulation failed: {0}")]
+    Triangulation(#[from] finer_triangulate::Error),
+    /// A broken invariant (a bug): reported rather than panicking.
+    #[error("internal error: {0}")]
+    Internal(String),
+}
+
+/// Options for [`decompose`].
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct DecomposeOptions {
+    /// Boundary sampling resolution; `None` picks [`default_resolution`].
+    pub resolution: Option<f64>,
+}
+
+/// The default sampling resolution of a scene: half its smallest gap or feature, kept between
+/// 1/2000 and 1/40 of its diameter.
+pub fn default_resolution(scene: &Scene) -> f64 {
+    let fs = scene.feature_sizes();
+    let d = fs.diameter.max(f64::MIN_POSITIVE);
+    let gap = fs.min_gap.unwrap_or(d);
+    let size = gap.min(fs.min_feature).max(0.0);
+    (0.5 * size).clamp(d / 2000.0, d / 40.0)
+}
+
+/// The joint cover of a scene.
+///
+/// # Errors
+/// A bad resolution, a resolution too fine for the scene, or a triangulation failure.
+///
+/// # Example
+/// ```
+/// use finer_jointcover::{decompose, DecomposeOptions, bundled};
+///
+/// let scene = bundled::load("box-room-2d").expect("bundled")?;
+/// let cover = decompose(&scene, &DecomposeOptions::default())?;
+/// let total: f64 = cover.regions.iter().map(|r| r.measure).sum();
+/// assert!((total - cover.free_measure).abs() < 1e-9 * cover.free_measure);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn decompose(scene: &Scene, options: &DecomposeOptions) -> Result<JointCover, CoverError> {
+    let started = std::time::Instant::now();
+    let h = match options.resolution {
+        Some(h) if h.is_finite() && h > 0.0 => h,
+        Some(h) => return Err(CoverError::BadResolution(h)),
+        None => default_resolution(scene),
+    };
+    match &scene.geometry {
+        Geometry::Planar(plane) => build2::decompose_planar(scene, plane, h, started),
+        Geometry::Spatial(_) => Err(CoverError::Internal(
+            "3D decomposition is not available in this build".into(),
+        )),
+    }
+}

@@ -1,0 +1,430 @@
+//! The joint cover `JC(W)` (paper Definition `def:jhjc`): labelled free regions, the portals
+//! between them, the region complex `S_W` and the obstacle adjacency complex `G_A`.
+
+use std::collections::BTreeMap;
+
+use num_bigint::BigInt;
+
+use crate::graph::{ObstacleGraph, RegionComplex};
+use crate::label::{RegionLabel, paper_label};
+use crate::mesh::{CellMesh, NONE};
+use crate::regions::{RawRegion, SetTable, cell_sets, flood_regions};
+use crate::scene::ObstacleId;
+
+/// Index of a region in [`JointCover::regions`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct RegionId(pub u32);
+
+/// Index of a portal in [`JointCover::portals`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct PortalId(pub u32);
+
+/// A free region: a connected, contractible set of free cells with one adjacency set.
+#[derive(Debug, Clone)]
+pub struct Region {
+    /// Its index.
+    pub id: RegionId,
+    /// finer's label: the adjacency set and an index among regions sharing it.
+    pub label: RegionLabel,
+    /// The paper's label (see [`crate::label`]; not unique).
+    pub paper_label: BigInt,
+    /// Area (2D) or volume (3D).
+    pub measure: f64,
+    /// Measure-weighted centroid.
+    pub centroid: [f64; 3],
+    /// Number of cells.
+    pub cells: usize,
+    /// Whether its Euler characteristic is 1 (always, unless splitting gave up).
+    pub contractible: bool,
+    /// Whether it is a part of a non-contractible component that was split.
+    pub split: bool,
+    /// For a region enclosed by its single obstacle (a cavity), its 1-based hole number.
+    pub hole: Option<u32>,
+    /// Portals on its boundary, ascending.
+    pub portals: Vec<PortalId>,
+}
+
+impl Region {
+    /// The obstacles it is adjacent to.
+    pub fn obstacles(&self) -> &[ObstacleId] {
+        &self.label.obstacles
+    }
+}
+
+/// A portal: one connected component of the free boundary shared by two regions.
+#[derive(Debug, Clone)]
+pub struct Portal {
+    /// Its index.
+    pub id: PortalId,
+    /// The two regions, smaller id first.
+    pub regions: [RegionId; 2],
+    /// Its faces, as (cell on the `regions[0]` side, face index in that cell).
+    pub faces: Vec<(u32, u8)>,
+    /// The longest Delaunay edge of its faces: the widest gap a body can use through it.
+    pub width: f64,
+    /// Measure-weighted centroid of its faces.
+    pub centroid: [f64; 3],
+}
+
+/// An obstacle as the cover reports it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObstacleInfo {
+    /// Its id.
+    pub id: ObstacleId,
+    /// Its name.
+    pub name: String,
+}
+
+/// Timing and size figures of a decomposition.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Stats {
+    /// Wall-clock seconds to build.
+    pub seconds: f64,
+    /// Triangulation vertices.
+    pub points: usize,
+    /// Cells (triangles or tetrahedra), free and obstacle.
+    pub simplices: usize,
+    /// Conforming refinement rounds (3D; 0 in 2D).
+    pub refinement_rounds: usize,
+}
+
+/// The joint cover of a scene.
+#[derive(Debug, Clone)]
+pub struct JointCover {
+    /// The cells, their kinds and vertex owners.
+    pub mesh: CellMesh,
+    /// Region of each cell (`NONE` for obstacle cells).
+    pub region_of: Vec<u32>,
+    /// Portal of each cell face (`NONE` where the face is not on a portal).
+    pub face_portal: Vec<[u32; 4]>,
+    /// Regions in label order.
+    pub regions: Vec<Region>,
+    /// Portals ordered by region pair, then position.
+    pub portals: Vec<Portal>,
+    /// The region complex `S_W`.
+    pub complex: RegionComplex,
+    /// The obstacle adjacency complex `G_A`.
+    pub obstacle_graph: ObstacleGraph,
+    /// Obstacles and walls, by id.
+    pub obstacles: Vec<ObstacleInfo>,
+    /// Sampling resolution used.
+    pub resolution: f64,
+    /// Measure of the free space (the box minus the obstacles).
+    pub free_measure: f64,
+    /// Build figures.
+    pub stats: Stats,
+}
+
+impl JointCover {
+    /// 2 or 3.
+    pub fn dim(&self) -> usize {
+        self.mesh.dim
+    }
+
+    /// The region of a cell, if it is free.
+    pub fn cell_region(&self, cell: u32) -> Option<RegionId> {
+        match self.region_of.get(cell as usize) {
+            Some(&r) if r != NONE => Some(RegionId(r)),
+            _ => None,
+        }
+    }
+
+    /// The region with this label, if any.
+    pub fn region_by_label(&self, label: &RegionLabel) -> Option<&Region> {
+        self.regions.iter().find(|r| &r.label == label)
+    }
+
+    /// The portals between two regions (in either order).
+    pub fn portals_between(&self, a: RegionId, b: RegionId) -> impl Iterator<Item = &Portal> {
+        let key = [a.min(b), a.max(b)];
+        self.portals.iter().filter(move |p| p.regions == key)
+    }
+}
+
+/// Turns a marked cell mesh into a joint cover (everything but the scene-dependent fields,
+/// which the caller fills in).
+pub(crate) fn assemble(
+    mesh: CellMesh,
+    obstacles: Vec<ObstacleInfo>,
+    resolution: f64,
+    free_measure: f64,
+    stats: Stats,
+) -> JointCover {
+    let mut table = SetTable::default();
+    let set_of = cell_sets(&mesh, &mut table);
+    let raw = flood_regions(&mesh, &set_of);
+    let (regions, region_of) = order_regions(&mesh, &table, raw, obstacles.len());
+    let (portals, face_portal) = find_portals(&mesh, &region_of);
+    let mut regions = regions;
+    for p in &portals {
+        for r in p.regions {
+            regions[r.0 as usize].portals.push(p.id);
+        }
+    }
+    mark_holes(&mut regions, obstacles.len());
+    let complex = RegionComplex::build(&mesh, &region_of, &face_portal, &portals, regions.len());
+    let obstacle_graph = ObstacleGraph::from_sets(
+        obstacles.iter().map(|o| o.id).collect(),
+        regions.iter().map(|r| r.label.obstacles.clone()),
+    );
+    JointCover {
+        mesh,
+        region_of,
+        face_portal,
+        regions,
+        portals,
+        complex,
+        obstacle_graph,
+        obstacles,
+        resolution,
+        free_measure,
+        stats,
+    }
+}
+
+fn lex(a: &[f64; 3], b: &[f64; 3]) -> std::cmp::Ordering {
+    a[0].total_cmp(&b[0])
+        .then(a[1].total_cmp(&b[1]))
+        .then(a[2].total_cmp(&b[2]))
+}
+
+/// Orders regions by adjacency set, then by centroid, and numbers them.
+fn order_regions(
+    mesh: &CellMesh,
+    table: &SetTable,
+    raw: Vec<RawRegion>,
+    obstacle_count: usize,
+) -> (Vec<Region>, Vec<u32>) {
+    struct Summary {
+        raw: RawRegion,
+        measure: f64,
+        centroid: [f64; 3],
+    }
+    let mut summaries: Vec<Summary> = raw
+        .into_iter()
+        .map(|r| {
+            let mut measure = 0.0;
+            let mut weighted = [0.0; 3];
+            for &c in &r.cells {
+                let m = mesh.measure(c);
+                let g = mesh.centroid(c);
+                measure += m;
+                for k in 0..3 {
+                    weighted[k] += m * g[k];
+                }
+            }
+            let centroid = if measure > 0.0 {
+                weighted.map(|x| x / measure)
+            } else {
+                mesh.centroid(r.cells[0])
+            };
+            Summary {
+                raw: r,
+                measure,
+                centroid,
+            }
+        })
+        .collect();
+    summaries.sort_by(|a, b| {
+        table.sets[a.raw.set as usize]
+            .cmp(&table.sets[b.raw.set as usize])
+            .then(lex(&a.centroid, &b.centroid))
+    });
+    let mut region_of = vec![NONE; mesh.cells.len()];
+    let mut regions = Vec::with_capacity(summaries.len());
+    let mut index_in_set: BTreeMap<u32, u32> = BTreeMap::new();
+    for (i, s) in summaries.into_iter().enumerate() {
+        for &c in &s.raw.cells {
+            region_of[c as usize] = i as u32;
+        }
+        let index = index_in_set.entry(s.raw.set).or_insert(0);
+        let obstacles = table.sets[s.raw.set as usize].clone();
+        regions.push(Region {
+            id: RegionId(i as u32),
+            paper_label: paper_label(&obstacles, obstacle_count, None),
+            label: RegionLabel {
+                obstacles,
+                index: *index,
+            },
+            measure: s.measure,
+            centroid: s.centroid,
+            cells: s.raw.cells.len(),
+            contractible: s.raw.contractible,
+            split: s.raw.split,
+            hole: None,
+            portals: Vec::new(),
+        });
+        *index += 1;
+    }
+    (regions, region_of)
+}
+
+/// A region adjacent to one obstacle and to no other region lies in a cavity of that obstacle:
+/// number such holes per obstacle and give them the paper's hole labels.
+fn mark_holes(regions: &mut [Region], obstacle_count: usize) {
+    let mut per_obstacle: BTreeMap<ObstacleId, u32> = BTreeMap::new();
+    for r in regions.iter_mut() {
+        if r.label.obstacles.len() == 1 && r.portals.is_empty() {
+            let k = per_obstacle.entry(r.label.obstacles[0]).or_insert(0);
+            *k += 1;
+            r.hole = Some(*k);
+            r.paper_label = paper_label(&r.label.obstacles, obstacle_count, Some(*k));
+        }
+    }
+}
+
+/// Portals: faces between cells of different regions, grouped by region pair and split into
+/// connected components (faces sharing a vertex in 2D, an edge in 3D).
+fn find_portals(mesh: &CellMesh, region_of: &[u32]) -> (Vec<Portal>, Vec<[u32; 4]>) {
+    let arity = mesh.arity();
+    // (region a, region b) -> faces (cell on a's side, face index)
+    let mut groups: BTreeMap<(u32, u32), Vec<(u32, u8)>> = BTreeMap::new();
+    for c in 0..mesh.cells.len() as u32 {
+        let rc = region_of[c as usize];
+        if rc == NONE {
+            continue;
+        }
+        for k in 0..arity {
+            let nb = mesh.neighbors[c as usize][k];
+            if nb == NONE {
+                continue;
+            }
+            let rn = region_of[nb as usize];
+            if rn == NONE || rn == rc || rc > rn {
+                continue;
+            }
+            groups.entry((rc, rn)).or_default().push((c, k as u8));
+        }
+    }
+    let mut portals: Vec<Portal> = Vec::new();
+    for ((a, b), faces) in groups {
+        for component in face_components(mesh, &faces) {
+            let mut width: f64 = 0.0;
+            let mut weight = 0.0;
+            let mut weighted = [0.0; 3];
+            for &(c, k) in &component {
+                let f = mesh.face(c, k as usize);
+                let pts: Vec<[f64; 3]> = f.iter().map(|&v| mesh.points[v as usize]).collect();
+                for i in 0..pts.len() {
+                    for j in i + 1..pts.len() {
+                        width = width.max(distance(&pts[i], &pts[j]));
+                    }
+                }
+                let m = face_measure(&pts);
+                let g = mean(&pts);
+                weight += m;
+                for d in 0..3 {
+                    weighted[d] += m * g[d];
+                }
+            }
+            let centroid = if weight > 0.0 {
+                weighted.map(|x| x / weight)
+            } else {
+                let (c, k) = component[0];
+                let f = mesh.face(c, k as usize);
+                mean(&f.iter().map(|&v| mesh.points[v as usize]).collect::<Vec<_>>())
+            };
+            portals.push(Portal {
+                id: PortalId(0),
+                regions: [RegionId(a), RegionId(b)],
+                faces: component,
+                width,
+                centroid,
+            });
+        }
+    }
+    portals.sort_by(|p, q| p.regions.cmp(&q.regions).then(lex(&p.centroid, &q.centroid)));
+    let mut face_portal = vec![[NONE; 4]; mesh.cells.len()];
+    for (i, p) in portals.iter_mut().enumerate() {
+        p.id = PortalId(i as u32);
+        for &(c, k) in &p.faces {
+            face_portal[c as usize][k as usize] = i as u32;
+            let nb = mesh.neighbors[c as usize][k as usize];
+            let back = mesh.back_index(nb, c);
+            face_portal[nb as usize][back] = i as u32;
+        }
+    }
+    (portals, face_portal)
+}
+
+/// Connected components of a set of faces: two faces are connected when they share a vertex
+/// (2D) or an edge (3D).
+fn face_components(mesh: &CellMesh, faces: &[(u32, u8)]) -> Vec<Vec<(u32, u8)>> {
+    let n = faces.len();
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn find(parent: &mut [usize], mut x: usize) -> usize {
+        while parent[x] != x {
+            parent[x] = parent[parent[x]];
+            x = parent[x];
+        }
+        x
+    }
+    // Key: a vertex (2D) or an edge (3D) -> first face having it.
+    let mut first: BTreeMap<(u32, u32), usize> = BTreeMap::new();
+    for (i, &(c, k)) in faces.iter().enumerate() {
+        let f = mesh.face(c, k as usize);
+        let keys: Vec<(u32, u32)> = if mesh.dim == 2 {
+            f.iter().map(|&v| (v, v)).collect()
+        } else {
+            vec![
+                (f[0].min(f[1]), f[0].max(f[1])),
+                (f[1].min(f[2]), f[1].max(f[2])),
+                (f[0].min(f[2]), f[0].max(f[2])),
+            ]
+        };
+        for key in keys {
+            match first.get(&key) {
+                Some(&j) => {
+                    let (ri, rj) = (find(&mut parent, i), find(&mut parent, j));
+                    if ri != rj {
+                        parent[ri.max(rj)] = ri.min(rj);
+                    }
+                }
+                None => {
+                    first.insert(key, i);
+                }
+            }
+        }
+    }
+    let mut by_root: BTreeMap<usize, Vec<(u32, u8)>> = BTreeMap::new();
+    for (i, &f) in faces.iter().enumerate() {
+        let r = find(&mut parent, i);
+        by_root.entry(r).or_default().push(f);
+    }
+    by_root.into_values().collect()
+}
+
+fn distance(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+fn mean(pts: &[[f64; 3]]) -> [f64; 3] {
+    let mut s = [0.0; 3];
+    for p in pts {
+        for k in 0..3 {
+            s[k] += p[k];
+        }
+    }
+    s.map(|x| x / pts.len().max(1) as f64)
+}
+
+/// Length (2 points) or area (3 points) of a face.
+fn face_measure(pts: &[[f64; 3]]) -> f64 {
+    if pts.len() == 2 {
+        return distance(&pts[0], &pts[1]);
+    }
+    let u = [
+        pts[1][0] - pts[0][0],
+        pts[1][1] - pts[0][1],
+        pts[1][2] - pts[0][2],
+    ];
+    let v = [
+        pts[2][0] - pts[0][0],
+        pts[2][1] - pts[0][1],
+        pts[2][2] - pts[0][2],
+    ];
+    let cx = u[1] * v[2] - u[2] * v[1];
+    let cy = u[2] * v[0] - u[0] * v[2];
+    let cz = u[0] * v[1] - u[1] * v[0];
+    0.5 * (cx * cx + cy * cy + cz * cz).sqrt()
+}

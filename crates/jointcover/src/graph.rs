@@ -1,0 +1,358 @@
+//! The two complexes of the paper's Section 3: the region complex `S_W` (regions, portals and
+//! the 2-cells that make loops around free edges contractible) and the obstacle adjacency
+//! complex `G_A` (the nerve of obstacle adjacency).
+
+use std::collections::BTreeSet;
+
+use crate::cover::{Portal, PortalId, RegionId};
+use crate::mesh::{CellMesh, NONE};
+use crate::scene::ObstacleId;
+
+/// One crossing of a portal: the portal and whether it goes from its first region to its
+/// second (`forward`) or back.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Crossing {
+    /// The portal crossed.
+    pub portal: PortalId,
+    /// From `regions[0]` to `regions[1]`.
+    pub forward: bool,
+}
+
+impl Crossing {
+    /// The same portal crossed the other way.
+    pub fn inverse(self) -> Crossing {
+        Crossing {
+            portal: self.portal,
+            forward: !self.forward,
+        }
+    }
+}
+
+/// The region complex `S_W`: regions are its vertices, portals its edges, and its 2-cells are
+/// the loops of portal crossings around free interior edges (3D), which bound discs of free
+/// space. A walk in `S_W` is homotopically trivial exactly when these 2-cells reduce it to
+/// nothing; in 2D there are none (every triangulation vertex lies on an obstacle).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RegionComplex {
+    /// Number of regions.
+    pub region_count: usize,
+    /// `edges[p]` are the two regions of portal `p`.
+    pub edges: Vec<[RegionId; 2]>,
+    /// 2-cells as cyclic sequences of crossings, each in a canonical rotation and direction,
+    /// without repeats, sorted.
+    pub cells: Vec<Vec<Crossing>>,
+}
+
+impl RegionComplex {
+    pub(crate) fn build(
+        mesh: &CellMesh,
+        region_of: &[u32],
+        face_portal: &[[u32; 4]],
+        portals: &[Portal],
+        region_count: usize,
+    ) -> RegionComplex {
+        let edges = portals.iter().map(|p| p.regions).collect();
+        let mut cells = BTreeSet::new();
+        if mesh.dim == 3 {
+            for c in 0..mesh.cells.len() as u32 {
+                if region_of[c as usize] == NONE {
+                    continue;
+                }
+                let v = mesh.vertices(c);
+                for i in 0..4 {
+                    for j in i + 1..4 {
+                        let (a, b) = (v[i], v[j]);
+                        if let Some(cycle) =
+                            edge_cycle(mesh, region_of, face_portal, portals, c, a, b)
+                        {
+                            cells.insert(cycle);
+                        }
+                    }
+                }
+            }
+        }
+        RegionComplex {
+            region_count,
+            edges,
+            cells: cells.into_iter().collect(),
+        }
+    }
+}
+
+/// The canonical loop of portal crossings around edge `(a, b)`, if `c` is the smallest cell of
+/// a closed, all-free fan around it that crosses a portal.
+fn edge_cycle(
+    mesh: &CellMesh,
+    region_of: &[u32],
+    face_portal: &[[u32; 4]],
+    portals: &[Portal],
+    c: u32,
+    a: u32,
+    b: u32,
+) -> Option<Vec<Crossing>> {
+    let mut crossings = Vec::new();
+    let mut current = c;
+    let mut previous = NONE;
+    let mut steps = 0usize;
+    loop {
+        let v = mesh.vertices(current);
+        // The two faces containing the edge are opposite the two other vertices; leave through
+        // the one we did not come in by.
+        let mut next = None;
+        for k in 0..4 {
+            if v[k] == a || v[k] == b {
+                continue;
+            }
+            let nb = mesh.neighbors[current as usize][k];
+            if previous == NONE || nb != previous {
+                next = Some((k, nb));
+                break;
+            }
+        }
+        let (k, nb) = next?;
+        if nb == NONE || region_of[nb as usize] == NONE || nb < c {
+            return None;
+        }
+        let p = face_portal[current as usize][k];
+        if p != NONE {
+            let forward = RegionId(region_of[current as usize]) == portals[p as usize].regions[0];
+            crossings.push(Crossing {
+                portal: PortalId(p),
+                forward,
+            });
+        }
+        previous = current;
+        current = nb;
+        steps += 1;
+        if current == c {
+            break;
+        }
+        if steps > 4096 {
+            return None;
+        }
+    }
+    let reduced = reduce_cyclic(crossings);
+    if reduced.is_empty() {
+        return None;
+    }
+    Some(canonical_cycle(&reduced))
+}
+
+/// Cancels adjacent inverse crossings, cyclically.
+pub(crate) fn reduce_cyclic(word: Vec<Crossing>) -> Vec<Crossing> {
+    let mut out: Vec<Crossing> = Vec::with_capacity(word.len());
+    for x in word {
+        if out.last() == Some(&x.inverse()) {
+            out.pop();
+        } else {
+            out.push(x);
+        }
+    }
+    while out.len() >= 2 && out[0] == out[out.len() - 1].inverse() {
+        out.pop();
+        out.remove(0);
+    }
+    out
+}
+
+/// The smallest rotation of the cycle or of its inverse.
+pub(crate) fn canonical_cycle(cycle: &[Crossing]) -> Vec<Crossing> {
+    let inverse: Vec<Crossing> = cycle.iter().rev().map(|x| x.inverse()).collect();
+    let mut best: Option<Vec<Crossing>> = None;
+    for seq in [cycle.to_vec(), inverse] {
+        for r in 0..seq.len() {
+            let mut rotated = seq[r..].to_vec();
+            rotated.extend_from_slice(&seq[..r]);
+            if best.as_ref().is_none_or(|b| rotated < *b) {
+                best = Some(rotated);
+            }
+        }
+    }
+    best.unwrap_or_default()
+}
+
+/// The obstacle adjacency complex `G_A`: obstacles (walls included) are its vertices, and a set
+/// of obstacles spans a simplex when some region is adjacent to all of them (paper Section 3:
+/// an edge for a region between two obstacles, a triangle for one among three, ...).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ObstacleGraph {
+    /// All obstacle ids.
+    pub vertices: Vec<ObstacleId>,
+    /// The maximal simplices with at least two vertices, each sorted; the list sorted.
+    pub simplices: Vec<Vec<ObstacleId>>,
+}
+
+impl ObstacleGraph {
+    /// The nerve of the given adjacency sets over `vertices`.
+    pub fn from_sets(
+        vertices: Vec<ObstacleId>,
+        sets: impl IntoIterator<Item = Vec<ObstacleId>>,
+    ) -> ObstacleGraph {
+        let mut all: BTreeSet<Vec<ObstacleId>> = sets
+            .into_iter()
+            .map(|mut s| {
+                s.sort_unstable();
+                s.dedup();
+                s
+            })
+            .filter(|s| s.len() >= 2)
+            .collect();
+        // Keep only maximal sets.
+        let list: Vec<Vec<ObstacleId>> = all.iter().cloned().collect();
+        for s in &list {
+            if list
+                .iter()
+                .any(|t| t.len() > s.len() && s.iter().all(|x| t.binary_search(x).is_ok()))
+            {
+                all.remove(s);
+            }
+        }
+        ObstacleGraph {
+            vertices,
+            simplices: all.into_iter().collect(),
+        }
+    }
+
+    /// All `k`-element faces (`k = 2`: edges, `k = 3`: triangles), sorted.
+    pub fn faces(&self, k: usize) -> Vec<Vec<ObstacleId>> {
+        let mut out = BTreeSet::new();
+        for s in &self.simplices {
+            subsets(s, k, &mut Vec::new(), 0, &mut out);
+        }
+        out.into_iter().collect()
+    }
+
+    /// The edges `(i, j)`, `i < j`.
+    pub fn edges(&self) -> Vec<[ObstacleId; 2]> {
+        self.faces(2).into_iter().map(|f| [f[0], f[1]]).collect()
+    }
+
+    /// The triangles `(i, j, k)`, ascending.
+    pub fn triangles(&self) -> Vec<[ObstacleId; 3]> {
+        self.faces(3).into_iter().map(|f| [f[0], f[1], f[2]]).collect()
+    }
+
+    /// Whether obstacles `a` and `b` share a region.
+    pub fn adjacent(&self, a: ObstacleId, b: ObstacleId) -> bool {
+        self.simplices
+            .iter()
+            .any(|s| s.binary_search(&a).is_ok() && s.binary_search(&b).is_ok())
+    }
+
+    /// The complex with obstacle `a` removed ("what if A were moved away"): the paper's query on
+    /// `G_A`. Every simplex loses `a`; what remains is the adjacency of the other obstacles
+    /// through the regions they still share.
+    pub fn without(&self, a: ObstacleId) -> ObstacleGraph {
+        ObstacleGraph::from_sets(
+            self.vertices.iter().copied().filter(|&v| v != a).collect(),
+            self.simplices
+                .iter()
+                .map(|s| s.iter().copied().filter(|&v| v != a).collect()),
+        )
+    }
+
+    /// Connected components of the 1-skeleton, each sorted; isolated obstacles are their own
+    /// components.
+    pub fn components(&self) -> Vec<Vec<ObstacleId>> {
+        let mut parent: std::collections::BTreeMap<ObstacleId, ObstacleId> =
+            self.vertices.iter().map(|&v| (v, v)).collect();
+        fn find(
+            parent: &mut std::collections::BTreeMap<ObstacleId, ObstacleId>,
+            x: ObstacleId,
+        ) -> ObstacleId {
+            let mut r = x;
+            while let Some(&p) = parent.get(&r) {
+                if p == r {
+                    break;
+                }
+                r = p;
+            }
+            parent.insert(x, r);
+            r
+        }
+        for s in &self.simplices {
+            for w in s.windows(2) {
+                let (ra, rb) = (find(&mut parent, w[0]), find(&mut parent, w[1]));
+                if ra != rb {
+                    parent.insert(ra.max(rb), ra.min(rb));
+                }
+            }
+        }
+        let mut groups: std::collections::BTreeMap<ObstacleId, Vec<ObstacleId>> =
+            Default::default();
+        for &v in &self.vertices {
+            let r = find(&mut parent, v);
+            groups.entry(r).or_default().push(v);
+        }
+        groups.into_values().collect()
+    }
+}
+
+fn subsets(
+    s: &[ObstacleId],
+    k: usize,
+    prefix: &mut Vec<ObstacleId>,
+    from: usize,
+    out: &mut BTreeSet<Vec<ObstacleId>>,
+) {
+    if prefix.len() == k {
+        out.insert(prefix.clone());
+        return;
+    }
+    for i in from..s.len() {
+        prefix.push(s[i]);
+        subsets(s, k, prefix, i + 1, out);
+        prefix.pop();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn o(i: u32) -> ObstacleId {
+        ObstacleId(i)
+    }
+
+    #[test]
+    fn nerve_keeps_maximal_sets_and_lists_faces() {
+        let g = ObstacleGraph::from_sets(
+            (1..=5).map(o).collect(),
+            vec![
+                vec![o(1), o(2)],
+                vec![o(1), o(2), o(3)],
+                vec![o(3), o(4)],
+                vec![o(4)],
+            ],
+        );
+        assert_eq!(g.simplices, vec![vec![o(1), o(2), o(3)], vec![o(3), o(4)]]);
+        assert_eq!(
+            g.edges(),
+            vec![[o(1), o(2)], [o(1), o(3)], [o(2), o(3)], [o(3), o(4)]]
+        );
+        assert_eq!(g.triangles(), vec![[o(1), o(2), o(3)]]);
+        assert_eq!(g.components(), vec![vec![o(1), o(2), o(3), o(4)], vec![o(5)]]);
+        // Removing obstacle 3 disconnects 4 from 1 and 2.
+        let h = g.without(o(3));
+        assert_eq!(h.edges(), vec![[o(1), o(2)]]);
+        assert_eq!(h.components(), vec![vec![o(1), o(2)], vec![o(4)], vec![o(5)]]);
+    }
+
+    #[test]
+    fn cycles_are_reduced_and_canonical() {
+        let x = |p: u32, forward: bool| Crossing {
+            portal: PortalId(p),
+            forward,
+        };
+        let cycle = vec![x(3, true), x(1, false), x(2, true)];
+        let rotated = vec![x(2, true), x(3, true), x(1, false)];
+        let inverse: Vec<Crossing> = cycle.iter().rev().map(|c| c.inverse()).collect();
+        assert_eq!(canonical_cycle(&cycle), canonical_cycle(&rotated));
+        assert_eq!(canonical_cycle(&cycle), canonical_cycle(&inverse));
+        assert!(reduce_cyclic(vec![x(1, true), x(2, true), x(2, false), x(1, false)]).is_empty());
+        assert_eq!(
+            reduce_cyclic(vec![x(1, true), x(2, true), x(3, true), x(1, false)]),
+            vec![x(2, true), x(3, true)]
+        );
+    }
+}
