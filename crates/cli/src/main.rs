@@ -6,6 +6,7 @@
 
 mod error;
 mod output;
+mod robot;
 
 use std::process::ExitCode;
 
@@ -22,10 +23,15 @@ struct Cli {
 }
 
 #[derive(Debug, Subcommand)]
-enum Command {}
+enum Command {
+    /// Key points, bonds and chains (S_B) of a robot: a .urdf, *.robot.json or *.scene.json file.
+    Robot(robot::RobotArgs),
+}
 
 fn run(cli: Cli) -> Result<ExitCode, CliError> {
-    match cli.command {}
+    match cli.command {
+        Command::Robot(args) => robot::run(&args),
+    }
 }
 
 fn main() -> ExitCode {

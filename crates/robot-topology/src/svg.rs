@@ -33,29 +33,39 @@ fn esc(s: &str) -> String {
 pub fn render_svg(robot: &Robot, q: &[f64], title: &str) -> Result<String> {
     let pos = robot.positions_vec(q)?;
     let topo = robot.topology();
-    let views: Vec<(&str, [usize; 2])> = if robot.dim() == 2 {
-        vec![("plane (x right, y up)", [0, 1])]
+    let views: Vec<(&str, [[f64; 3]; 2])> = if robot.dim() == 2 {
+        vec![("plane (x right, y up)", [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])]
     } else {
-        vec![("front (y right, z up)", [1, 2]), ("side (x right, z up)", [0, 2])]
+        vec![
+            ("front (looking along -x: y right, z up)", [[0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]),
+            ("oblique (azimuth 30°, elevation 25°)", oblique(30.0, 25.0)),
+        ]
     };
-    // One scale for all views, fitted to the largest extent.
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for p in &pos {
-        for d in 0..3 {
-            lo[d] = lo[d].min(p[d]);
-            hi[d] = hi[d].max(p[d]);
-        }
-    }
+    let dot = |a: &[f64; 3], b: &[f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    // Projected coordinates of every key point in every view.
+    let projected: Vec<Vec<(f64, f64)>> = views
+        .iter()
+        .map(|(_, [r, u])| pos.iter().map(|p| (dot(p, r), dot(p, u))).collect())
+        .collect();
+    let bounds: Vec<[f64; 4]> = projected
+        .iter()
+        .map(|pts| {
+            pts.iter().fold(
+                [f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY],
+                |b, &(x, y)| [b[0].min(x), b[1].max(x), b[2].min(y), b[3].max(y)],
+            )
+        })
+        .collect();
     let panel = 440.0;
     let margin = 30.0;
-    let extent = views
+    // One scale for all views, fitted to the largest extent.
+    let extent = bounds
         .iter()
-        .map(|(_, [u, v])| (hi[*u] - lo[*u]).max(hi[*v] - lo[*v]))
+        .map(|b| (b[1] - b[0]).max(b[3] - b[2]))
         .fold(0.0f64, f64::max)
         .max(1e-6);
     let scale = (panel - 2.0 * margin) / extent;
-    let legend_w = 360.0;
+    let legend_w = 480.0;
     let header = 50.0;
     let chains = &topo.chains;
     let legend_h = 30.0 + 18.0 * (chains.len() as f64 + 5.0);
@@ -89,14 +99,15 @@ pub fn render_svg(robot: &Robot, q: &[f64], title: &str) -> Result<String> {
         chains.len(),
         robot.dof()
     );
-    for (vi, (name, [u, v])) in views.iter().enumerate() {
+    for (vi, (name, _)) in views.iter().enumerate() {
         let ox = vi as f64 * panel;
-        let cu = (lo[*u] + hi[*u]) / 2.0;
-        let cv = (lo[*v] + hi[*v]) / 2.0;
-        let map = |p: &[f64; 3]| -> (f64, f64) {
+        let b = bounds[vi];
+        let (cu, cv) = ((b[0] + b[1]) / 2.0, (b[2] + b[3]) / 2.0);
+        let pts = &projected[vi];
+        let map = |i: usize| -> (f64, f64) {
             (
-                ox + panel / 2.0 + (p[*u] - cu) * scale,
-                header + panel / 2.0 - (p[*v] - cv) * scale,
+                ox + panel / 2.0 + (pts[i].0 - cu) * scale,
+                header + panel / 2.0 - (pts[i].1 - cv) * scale,
             )
         };
         let _ = writeln!(
@@ -114,8 +125,8 @@ pub fn render_svg(robot: &Robot, q: &[f64], title: &str) -> Result<String> {
             esc(name)
         );
         for (bi, b) in topo.bonds.iter().enumerate() {
-            let (x1, y1) = map(&pos[b.a]);
-            let (x2, y2) = map(&pos[b.b]);
+            let (x1, y1) = map(b.a);
+            let (x2, y2) = map(b.b);
             let dash = match b.kind {
                 BondKind::Rigid => "",
                 BondKind::Sliding => r#" stroke-dasharray="4 3""#,
@@ -127,8 +138,8 @@ pub fn render_svg(robot: &Robot, q: &[f64], title: &str) -> Result<String> {
                 chain_colour(chain_of_bond[bi])
             );
         }
-        for (i, p) in pos.iter().enumerate() {
-            let (x, y) = map(p);
+        for i in 0..pos.len() {
+            let (x, y) = map(i);
             if i == topo.root {
                 let _ = writeln!(
                     s,
@@ -227,4 +238,22 @@ pub fn render_svg(robot: &Robot, q: &[f64], title: &str) -> Result<String> {
     );
     s.push_str("</svg>\n");
     Ok(s)
+}
+
+/// Right and up screen vectors of an orthographic camera looking at the origin from azimuth
+/// `az` (degrees, from +x towards +y) and elevation `el` (degrees above the xy plane).
+fn oblique(az: f64, el: f64) -> [[f64; 3]; 2] {
+    let (az, el) = (az.to_radians(), el.to_radians());
+    let d = [az.cos() * el.cos(), az.sin() * el.cos(), el.sin()];
+    // forward f = -d; right = f x z (normalised); up = right x f.
+    let f = [-d[0], -d[1], -d[2]];
+    let r = [f[1], -f[0], 0.0];
+    let n = (r[0] * r[0] + r[1] * r[1]).sqrt();
+    let r = [r[0] / n, r[1] / n, 0.0];
+    let u = [
+        r[1] * f[2] - r[2] * f[1],
+        r[2] * f[0] - r[0] * f[2],
+        r[0] * f[1] - r[1] * f[0],
+    ];
+    [r, u]
 }
