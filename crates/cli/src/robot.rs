@@ -5,7 +5,9 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use finer_robot_topology::{RobotError, TopologyOptions, render_svg, robot_from_path, robot_report};
+use finer_robot_topology::{
+    RobotError, TopologyOptions, render_svg, robot_from_path, robot_report,
+};
 
 use crate::CliError;
 use crate::output::{emit_json, write_file_atomic};

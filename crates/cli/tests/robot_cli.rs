@@ -1,5 +1,7 @@
 //! `finer robot` run as a binary: success, JSON shape, pictures, bad input (exit 2, one line).
 
+#![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a failure should panic
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -26,7 +28,12 @@ fn stderr_lines(o: &Output) -> Vec<String> {
 }
 
 fn assert_bad_input(o: &Output, needle: &str) {
-    assert_eq!(o.status.code(), Some(2), "stderr: {}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "stderr: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let lines = stderr_lines(o);
     assert_eq!(lines.len(), 1, "want one stderr line, got {lines:?}");
     assert!(lines[0].starts_with("finer: error: "), "{}", lines[0]);
@@ -50,7 +57,11 @@ fn panda_prints_finer_robot_json() {
     }
     let n = kps.len() as u64;
     let bonds = v["bonds"].as_array().unwrap();
-    assert_eq!(bonds.len() as u64, n - 1, "a tree: one bond fewer than key points");
+    assert_eq!(
+        bonds.len() as u64,
+        n - 1,
+        "a tree: one bond fewer than key points"
+    );
     for b in bonds {
         let b = b.as_array().unwrap();
         assert_eq!(b.len(), 2);
@@ -81,10 +92,15 @@ fn svg_and_json_files_are_written() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(o.stdout.is_empty());
     // Missing meshes are warnings, not failures.
-    assert!(stderr_lines(&o).iter().all(|l| l.starts_with("finer: warning: ")));
+    assert!(
+        stderr_lines(&o)
+            .iter()
+            .all(|l| l.starts_with("finer: warning: "))
+    );
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(text.starts_with("<svg") && text.contains("chains"));
-    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     assert_eq!(v["chains"].as_array().unwrap().len(), 6);
 }
 

@@ -7,7 +7,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let robot = robot_from_path(std::path::Path::new(&path), &TopologyOptions::default())?;
     let q = robot.reference_configuration().to_vec();
     let pos = robot.positions_vec(&q)?;
-    println!("dof {} dim {} joints {:?}", robot.dof(), robot.dim(), robot.joint_names());
+    println!(
+        "dof {} dim {} joints {:?}",
+        robot.dof(),
+        robot.dim(),
+        robot.joint_names()
+    );
     for (i, k) in robot.key_points().iter().enumerate() {
         println!(
             "kp {i:3} {:40} {:?} r={:.3} {:?} aliases {:?}",
@@ -15,7 +20,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
     }
     for c in robot.chains() {
-        let names: Vec<&str> = c.key_points.iter().map(|&i| robot.key_points()[i].name.as_str()).collect();
+        let names: Vec<&str> = c
+            .key_points
+            .iter()
+            .map(|&i| robot.key_points()[i].name.as_str())
+            .collect();
         println!("chain closed={} {}", c.closed, names.join(" -> "));
     }
     for w in robot.warnings() {

@@ -48,11 +48,7 @@ impl Robot {
         if env.dim() != self.dim {
             return Err(RobotError::invalid(
                 "environment",
-                format!(
-                    "is {}D but the robot moves in {}D",
-                    env.dim(),
-                    self.dim
-                ),
+                format!("is {}D but the robot moves in {}D", env.dim(), self.dim),
             ));
         }
         Ok(())
@@ -132,7 +128,12 @@ impl Robot {
     ///
     /// # Errors
     /// A bad configuration or an environment of another dimension.
-    pub fn env_collision(&self, q: &[f64], env: &Environment, count: &mut QueryCount) -> Result<bool> {
+    pub fn env_collision(
+        &self,
+        q: &[f64],
+        env: &Environment,
+        count: &mut QueryCount,
+    ) -> Result<bool> {
         self.check_env(env)?;
         count.configurations += 1;
         self.with_state(q, |w, pos| self.env_collision_at(w, pos, env, count))?
@@ -201,7 +202,7 @@ impl Robot {
                     }
                     let hit = parry3d_f64::query::intersection_test(&pose, shape, &id, &m.mesh)
                         .map_err(|_| unsupported("this 3D shape pair"))?
-                            .intersecting;
+                        .intersecting;
                     if hit {
                         return Ok(true);
                     }
@@ -282,11 +283,17 @@ impl Robot {
     ///
     /// # Errors
     /// A bad configuration or an environment of another dimension.
-    pub fn in_collision(&self, q: &[f64], env: &Environment, count: &mut QueryCount) -> Result<bool> {
+    pub fn in_collision(
+        &self,
+        q: &[f64],
+        env: &Environment,
+        count: &mut QueryCount,
+    ) -> Result<bool> {
         self.check_env(env)?;
         count.configurations += 1;
         self.with_state(q, |w, pos| {
-            Ok(self.env_collision_at(w, pos, env, count)? || self.self_collision_at(w, pos, count)?)
+            Ok(self.env_collision_at(w, pos, env, count)?
+                || self.self_collision_at(w, pos, count)?)
         })?
     }
 

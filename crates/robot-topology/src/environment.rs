@@ -28,6 +28,9 @@ pub(crate) struct Mesh {
     pub aabb: Aabb3,
 }
 
+/// A triangle mesh as plain data: vertices and triangles (indices into the vertices).
+pub type MeshData = (Vec<[f64; 3]>, Vec<[u32; 3]>);
+
 /// The obstacles a robot's configurations are checked against.
 #[derive(Clone)]
 pub struct Environment {
@@ -75,7 +78,7 @@ impl Environment {
     }
 
     /// A 3D environment of closed, oriented triangle meshes `(vertices, triangles)`.
-    pub fn from_meshes(meshes: &[(Vec<[f64; 3]>, Vec<[u32; 3]>)]) -> Result<Environment> {
+    pub fn from_meshes(meshes: &[MeshData]) -> Result<Environment> {
         let mut env = Environment::new(3)?;
         for (v, t) in meshes {
             env.add_mesh(v, t)?;
@@ -105,12 +108,18 @@ impl Environment {
     pub fn add_polygon(&mut self, vertices: &[[f64; 2]]) -> Result<usize> {
         let object = format!("obstacle {}", self.len());
         if self.dim != 2 {
-            return Err(RobotError::invalid(object, "a polygon needs a 2D environment"));
+            return Err(RobotError::invalid(
+                object,
+                "a polygon needs a 2D environment",
+            ));
         }
         if vertices.len() < 3 {
             return Err(RobotError::invalid(
                 object,
-                format!("a polygon needs at least 3 vertices, got {}", vertices.len()),
+                format!(
+                    "a polygon needs at least 3 vertices, got {}",
+                    vertices.len()
+                ),
             ));
         }
         if vertices.iter().flatten().any(|c| !c.is_finite()) {
@@ -178,8 +187,15 @@ impl Environment {
                 format!("box corners need {} coordinates", self.dim),
             ));
         }
-        if min.iter().zip(max).any(|(a, b)| !(a < b)) {
-            return Err(RobotError::invalid(object, "box needs min < max in every coordinate"));
+        if min
+            .iter()
+            .zip(max)
+            .any(|(a, b)| a.partial_cmp(b) != Some(std::cmp::Ordering::Less))
+        {
+            return Err(RobotError::invalid(
+                object,
+                "box needs min < max in every coordinate",
+            ));
         }
         if self.dim == 2 {
             self.add_polygon(&[

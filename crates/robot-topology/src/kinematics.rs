@@ -47,6 +47,8 @@ pub(crate) struct Kinematics {
 
 /// Frames up to this count are computed in a stack buffer: no allocation per call.
 pub(crate) const STACK_FRAMES: usize = 48;
+/// The smaller stack buffer (most arms).
+const SMALL_FRAMES: usize = 16;
 
 impl Kinematics {
     /// Number of frames including the base.
@@ -56,6 +58,7 @@ impl Kinematics {
 
     /// Writes the world pose of every frame into `out` (length `frame_count()`).
     /// `q` must already be checked (length and finiteness).
+    #[inline]
     pub fn world_frames(&self, q: &[f64], out: &mut [Isometry3<f64>]) {
         out[0] = self.base;
         for (i, f) in self.frames.iter().enumerate() {
@@ -72,7 +75,12 @@ impl Kinematics {
     /// at most [`STACK_FRAMES`] frames (else in one temporary allocation).
     pub fn with_world_frames<R>(&self, q: &[f64], body: impl FnOnce(&[Isometry3<f64>]) -> R) -> R {
         let n = self.frame_count();
-        if n <= STACK_FRAMES {
+        // Two stack sizes so small arms do not pay for initialising a large buffer.
+        if n <= SMALL_FRAMES {
+            let mut buf = [Isometry3::identity(); SMALL_FRAMES];
+            self.world_frames(q, &mut buf[..n]);
+            body(&buf[..n])
+        } else if n <= STACK_FRAMES {
             let mut buf = [Isometry3::identity(); STACK_FRAMES];
             self.world_frames(q, &mut buf[..n]);
             body(&buf[..n])

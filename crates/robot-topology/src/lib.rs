@@ -52,7 +52,7 @@ mod topology;
 mod urdf;
 
 pub use collision::QueryCount;
-pub use environment::Environment;
+pub use environment::{Environment, MeshData};
 pub use error::{Result, RobotError, RobotErrorKind};
 pub use models::{PlanarBase, disc_robot, planar_chain, point_robot};
 pub use report::{ReportChain, ReportKeyPoint, RobotReport, robot_report};

@@ -5,9 +5,7 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use crate::body::Body;
 use crate::error::{Result, RobotError};
 use crate::kinematics::{Frame, Kinematics, Motion};
-use crate::robot::{
-    Anchor, RawBond, RawKeyPoint, RawRobot, Robot, RobotModel, TopologyOptions,
-};
+use crate::robot::{Anchor, RawBond, RawKeyPoint, RawRobot, Robot, RobotModel, TopologyOptions};
 use crate::topology::{BondKind, KeyPointKind};
 
 /// How a planar chain's base is held.
@@ -96,8 +94,13 @@ pub fn disc_robot(dim: usize, radius: f64) -> Result<Robot> {
             format!("must be a positive number, got {radius}"),
         ));
     }
-    Ok(single_point(dim, RobotModel::Disc { radius }, Body::Ball { radius }, radius)
-        .finish(&TopologyOptions::default()))
+    Ok(single_point(
+        dim,
+        RobotModel::Disc { radius },
+        Body::Ball { radius },
+        radius,
+    )
+    .finish(&TopologyOptions::default()))
 }
 
 /// A planar chain of capsule links (2D). Key points: `base`, `joint1` .. `joint(n-1)`, `tip`,

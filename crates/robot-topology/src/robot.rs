@@ -36,22 +36,25 @@ impl Default for TopologyOptions {
 
 impl TopologyOptions {
     pub(crate) fn validate(&self) -> Result<()> {
-        if !(self.spacing > 0.0) {
+        if self.spacing.is_nan() || self.spacing <= 0.0 {
             return Err(RobotError::invalid(
                 "options.spacing",
                 format!("must be positive, got {}", self.spacing),
             ));
         }
-        if !(self.min_branch >= 0.0) || !self.min_branch.is_finite() {
+        if !self.min_branch.is_finite() || self.min_branch < 0.0 {
             return Err(RobotError::invalid(
                 "options.min_branch",
                 format!("must be a non-negative number, got {}", self.min_branch),
             ));
         }
-        if !(self.fallback_radius >= 0.0) || !self.fallback_radius.is_finite() {
+        if !self.fallback_radius.is_finite() || self.fallback_radius < 0.0 {
             return Err(RobotError::invalid(
                 "options.fallback_radius",
-                format!("must be a non-negative number, got {}", self.fallback_radius),
+                format!(
+                    "must be a non-negative number, got {}",
+                    self.fallback_radius
+                ),
             ));
         }
         Ok(())
@@ -389,7 +392,10 @@ impl Robot {
     /// Index of a key point by name (or alias).
     pub fn key_point(&self, name: &str) -> Result<usize> {
         self.topology.find(name).ok_or_else(|| {
-            RobotError::new(format!("key point '{name}'"), RobotErrorKind::UnknownKeyPoint)
+            RobotError::new(
+                format!("key point '{name}'"),
+                RobotErrorKind::UnknownKeyPoint,
+            )
         })
     }
 
@@ -478,7 +484,11 @@ impl Robot {
         if out.len() != self.dof() {
             return Err(RobotError::invalid(
                 "jacobian output",
-                format!("has {} columns but the robot has {} dof", out.len(), self.dof()),
+                format!(
+                    "has {} columns but the robot has {} dof",
+                    out.len(),
+                    self.dof()
+                ),
             ));
         }
         out.iter_mut().for_each(|c| *c = [0.0; 3]);

@@ -122,8 +122,8 @@ pub fn robot_from_value(
 /// As [`robot_from_value`], plus unreadable files and JSON syntax errors (with line and column).
 pub fn robot_from_json_file(path: &Path, options: &TopologyOptions) -> Result<Robot> {
     let text = read(path)?;
-    let mut value: serde_json::Value = serde_json::from_str(&text)
-        .map_err(|e| RobotError::bare(json_error(e)).in_file(path))?;
+    let mut value: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| RobotError::bare(json_error(e)).in_file(path))?;
     let Some(obj) = value.as_object_mut() else {
         return Err(RobotError::invalid("robot", "must be a JSON object").in_file(path));
     };
@@ -140,8 +140,10 @@ pub fn robot_from_json_file(path: &Path, options: &TopologyOptions) -> Result<Ro
             Some(2) => 2,
             Some(3) => 3,
             _ => {
-                return Err(RobotError::invalid("robot.dim", format!("must be 2 or 3, got {d}"))
-                    .in_file(path));
+                return Err(
+                    RobotError::invalid("robot.dim", format!("must be 2 or 3, got {d}"))
+                        .in_file(path),
+                );
             }
         },
     };
@@ -154,8 +156,8 @@ pub fn robot_from_json_file(path: &Path, options: &TopologyOptions) -> Result<Ro
 /// As [`robot_from_value`]; a scene without `"robot"` or with a bad `"dim"`.
 pub fn robot_from_scene_file(path: &Path, options: &TopologyOptions) -> Result<Robot> {
     let text = read(path)?;
-    let value: serde_json::Value = serde_json::from_str(&text)
-        .map_err(|e| RobotError::bare(json_error(e)).in_file(path))?;
+    let value: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| RobotError::bare(json_error(e)).in_file(path))?;
     robot_from_scene_value(&value, path.parent(), options).map_err(|e| e.in_file(path))
 }
 
@@ -172,10 +174,7 @@ pub fn robot_from_scene_value(
         Some(2) => 2,
         Some(3) => 3,
         _ => {
-            return Err(RobotError::invalid(
-                "scene.dim",
-                "must be 2 or 3",
-            ));
+            return Err(RobotError::invalid("scene.dim", "must be 2 or 3"));
         }
     };
     let robot = scene
@@ -213,11 +212,7 @@ pub fn robot_from_path(path: &Path, options: &TopologyOptions) -> Result<Robot> 
         }
         return robot_from_json_file(path, options);
     }
-    Err(RobotError::invalid(
-        "file",
-        "is neither .urdf, .robot.json nor .scene.json",
-    )
-    .in_file(path))
+    Err(RobotError::invalid("file", "is neither .urdf, .robot.json nor .scene.json").in_file(path))
 }
 
 fn read(path: &Path) -> Result<String> {

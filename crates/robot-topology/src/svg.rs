@@ -37,7 +37,10 @@ pub fn render_svg(robot: &Robot, q: &[f64], title: &str) -> Result<String> {
         vec![("plane (x right, y up)", [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])]
     } else {
         vec![
-            ("front (looking along -x: y right, z up)", [[0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]),
+            (
+                "front (looking along -x: y right, z up)",
+                [[0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            ),
             ("oblique (azimuth 30°, elevation 25°)", oblique(30.0, 25.0)),
         ]
     };
@@ -51,7 +54,12 @@ pub fn render_svg(robot: &Robot, q: &[f64], title: &str) -> Result<String> {
         .iter()
         .map(|pts| {
             pts.iter().fold(
-                [f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY],
+                [
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                ],
                 |b, &(x, y)| [b[0].min(x), b[1].max(x), b[2].min(y), b[3].max(y)],
             )
         })
@@ -138,7 +146,7 @@ pub fn render_svg(robot: &Robot, q: &[f64], title: &str) -> Result<String> {
                 chain_colour(chain_of_bond[bi])
             );
         }
-        for i in 0..pos.len() {
+        for (i, &d) in deg.iter().enumerate() {
             let (x, y) = map(i);
             if i == topo.root {
                 let _ = writeln!(
@@ -147,9 +155,9 @@ pub fn render_svg(robot: &Robot, q: &[f64], title: &str) -> Result<String> {
                     x - 5.0,
                     y - 5.0
                 );
-            } else if deg[i] >= 3 {
+            } else if d >= 3 {
                 let _ = writeln!(s, r#"<circle cx="{x:.1}" cy="{y:.1}" r="5" fill="black"/>"#);
-            } else if deg[i] <= 1 {
+            } else if d <= 1 {
                 let _ = writeln!(
                     s,
                     r#"<circle cx="{x:.1}" cy="{y:.1}" r="4.5" fill="white" stroke="black" stroke-width="1.5"/>"#
@@ -160,7 +168,7 @@ pub fn render_svg(robot: &Robot, q: &[f64], title: &str) -> Result<String> {
                     r##"<circle cx="{x:.1}" cy="{y:.1}" r="2.5" fill="#333"/>"##
                 );
             }
-            if i == topo.root || deg[i] != 2 {
+            if i == topo.root || d != 2 {
                 let _ = writeln!(
                     s,
                     r##"<text x="{:.1}" y="{:.1}" font-size="9" fill="#222">{}</text>"##,
@@ -202,13 +210,22 @@ pub fn render_svg(robot: &Robot, q: &[f64], title: &str) -> Result<String> {
     }
     ly += 26.0;
     let items: [(&str, &str); 4] = [
-        (r#"<rect x="X" y="Y" width="10" height="10" fill="black"/>"#, "root (base)"),
-        (r#"<circle cx="X" cy="Y" r="5" fill="black"/>"#, "junction (degree ≥ 3)"),
+        (
+            r#"<rect x="X" y="Y" width="10" height="10" fill="black"/>"#,
+            "root (base)",
+        ),
+        (
+            r#"<circle cx="X" cy="Y" r="5" fill="black"/>"#,
+            "junction (degree ≥ 3)",
+        ),
         (
             r#"<circle cx="X" cy="Y" r="4.5" fill="white" stroke="black" stroke-width="1.5"/>"#,
             "leaf (chain tip)",
         ),
-        (r##"<circle cx="X" cy="Y" r="2.5" fill="#333"/>"##, "key point"),
+        (
+            r##"<circle cx="X" cy="Y" r="2.5" fill="#333"/>"##,
+            "key point",
+        ),
     ];
     for (shape, label) in items {
         let is_rect = shape.starts_with("<rect");

@@ -213,7 +213,9 @@ pub fn decompose_chains(n_points: usize, bonds: &[Bond], root: usize) -> Vec<Cha
             }
         }
         let closed = v == start;
-        let rigid = chain_bonds.iter().any(|&e| bonds[e].kind == BondKind::Grasp);
+        let rigid = chain_bonds
+            .iter()
+            .any(|&e| bonds[e].kind == BondKind::Grasp);
         Chain {
             key_points: points,
             bonds: chain_bonds,

@@ -1,5 +1,7 @@
 //! Collision, self-collision and clearance queries, with hand-computed expectations.
 
+#![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a failure should panic
+
 use std::f64::consts::PI;
 use std::path::PathBuf;
 
@@ -10,8 +12,14 @@ use finer_robot_topology::{
 
 fn chain() -> finer_robot_topology::Robot {
     // Free base, three unit links, radius 0.1.
-    planar_chain(PlanarBase::Free, &[1.0, 1.0, 1.0], 0.1, None, &TopologyOptions::default())
-        .unwrap()
+    planar_chain(
+        PlanarBase::Free,
+        &[1.0, 1.0, 1.0],
+        0.1,
+        None,
+        &TopologyOptions::default(),
+    )
+    .unwrap()
 }
 
 #[test]
@@ -58,9 +66,15 @@ fn planar_chain_self_collision() {
     let mut count = QueryCount::default();
     assert!(!r.self_collision(&[0.0; 5], &mut count).unwrap());
     // Fold link 3 back onto link 1 (two half turns): links 1 and 3 overlap.
-    assert!(r.self_collision(&[0.0, 0.0, 0.0, PI * 0.9, PI * 0.9], &mut count).unwrap());
+    assert!(
+        r.self_collision(&[0.0, 0.0, 0.0, PI * 0.9, PI * 0.9], &mut count)
+            .unwrap()
+    );
     // Links 1 and 3 are the only non-adjacent pair of a 3-link chain.
-    assert_eq!(r.self_collision_pairs(), vec![("link1".into(), "link3".into())]);
+    assert_eq!(
+        r.self_collision_pairs(),
+        vec![("link1".into(), "link3".into())]
+    );
     assert_eq!(count.shape_pairs, 2);
 }
 
@@ -78,12 +92,25 @@ fn disc_and_ball_robots() {
     let ball = disc_robot(3, 0.5).unwrap();
     let mut env3 = Environment::new(3).unwrap();
     env3.add_box(&[1.0, -1.0, -1.0], &[2.0, 1.0, 1.0]).unwrap();
-    assert!(!ball.env_collision(&[0.4, 0.0, 0.0], &env3, &mut count).unwrap());
-    assert!(ball.env_collision(&[0.6, 0.0, 0.0], &env3, &mut count).unwrap());
+    assert!(
+        !ball
+            .env_collision(&[0.4, 0.0, 0.0], &env3, &mut count)
+            .unwrap()
+    );
+    assert!(
+        ball.env_collision(&[0.6, 0.0, 0.0], &env3, &mut count)
+            .unwrap()
+    );
     // Inside the box without touching its surface.
     let small = disc_robot(3, 0.1).unwrap();
-    assert!(small.env_collision(&[1.5, 0.0, 0.0], &env3, &mut count).unwrap());
-    let c = ball.clearance(&[-1.0, 0.0, 0.0], &env3, &mut count).unwrap();
+    assert!(
+        small
+            .env_collision(&[1.5, 0.0, 0.0], &env3, &mut count)
+            .unwrap()
+    );
+    let c = ball
+        .clearance(&[-1.0, 0.0, 0.0], &env3, &mut count)
+        .unwrap();
     assert!((c - 1.5).abs() < 1e-9, "{c}");
     // Dimension mismatch is an error.
     assert!(ball.env_collision(&[0.0; 3], &env, &mut count).is_err());
@@ -102,8 +129,11 @@ fn panda_against_a_box_and_itself() {
     let p = r.positions_vec(&q).unwrap();
     let e = p[r.key_point("panda_joint4").unwrap()];
     let mut env2 = Environment::new(3).unwrap();
-    env2.add_box(&[e[0] - 0.05, e[1] - 0.05, e[2] - 0.05], &[e[0] + 0.05, e[1] + 0.05, e[2] + 0.05])
-        .unwrap();
+    env2.add_box(
+        &[e[0] - 0.05, e[1] - 0.05, e[2] - 0.05],
+        &[e[0] + 0.05, e[1] + 0.05, e[2] + 0.05],
+    )
+    .unwrap();
     assert!(r.env_collision(&q, &env2, &mut count).unwrap());
     // Clearance from the far box is positive and below the distance from the base to it.
     let c = r.clearance(&q, &env, &mut count).unwrap();
@@ -130,8 +160,18 @@ fn a_loaded_mesh_is_used_without_warning() {
         ]
     };
     let tris = [
-        [0, 2, 3], [0, 3, 1], [4, 5, 7], [4, 7, 6], [0, 1, 5], [0, 5, 4],
-        [2, 6, 7], [2, 7, 3], [0, 4, 6], [0, 6, 2], [1, 3, 7], [1, 7, 5],
+        [0, 2, 3],
+        [0, 3, 1],
+        [4, 5, 7],
+        [4, 7, 6],
+        [0, 1, 5],
+        [0, 5, 4],
+        [2, 6, 7],
+        [2, 7, 3],
+        [0, 4, 6],
+        [0, 6, 2],
+        [1, 3, 7],
+        [1, 7, 5],
     ];
     let mut stl = String::from("solid cube\n");
     for t in tris {
@@ -156,10 +196,13 @@ fn a_loaded_mesh_is_used_without_warning() {
     // Scaled by 2 in z: the hull spans z in [0.3, 0.7] above the origin.
     let mut count = QueryCount::default();
     let mut env = Environment::new(3).unwrap();
-    env.add_box(&[-0.05, -0.05, 0.65], &[0.05, 0.05, 0.9]).unwrap();
+    env.add_box(&[-0.05, -0.05, 0.65], &[0.05, 0.05, 0.9])
+        .unwrap();
     assert!(r.env_collision(&[0.0], &env, &mut count).unwrap());
     let mut env_above = Environment::new(3).unwrap();
-    env_above.add_box(&[-0.05, -0.05, 0.75], &[0.05, 0.05, 0.9]).unwrap();
+    env_above
+        .add_box(&[-0.05, -0.05, 0.75], &[0.05, 0.05, 0.9])
+        .unwrap();
     assert!(!r.env_collision(&[0.0], &env_above, &mut count).unwrap());
     let c = r.clearance(&[1.0], &env_above, &mut count).unwrap();
     assert!((c - 0.05).abs() < 1e-6, "{c}");
@@ -174,10 +217,16 @@ fn a_loaded_mesh_is_used_without_warning() {
 fn environment_rejects_bad_geometry() {
     let mut env2 = Environment::new(2).unwrap();
     assert!(env2.add_polygon(&[[0.0, 0.0], [1.0, 0.0]]).is_err());
-    assert!(env2.add_polygon(&[[0.0, 0.0], [1.0, f64::NAN], [0.0, 1.0]]).is_err());
+    assert!(
+        env2.add_polygon(&[[0.0, 0.0], [1.0, f64::NAN], [0.0, 1.0]])
+            .is_err()
+    );
     assert!(env2.add_mesh(&[[0.0; 3]], &[[0, 0, 0]]).is_err());
     let mut env3 = Environment::new(3).unwrap();
-    assert!(env3.add_mesh(&[[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]], &[[0, 1, 5]]).is_err());
+    assert!(
+        env3.add_mesh(&[[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]], &[[0, 1, 5]])
+            .is_err()
+    );
     assert!(env3.add_box(&[0.0, 0.0, 0.0], &[1.0, 0.0, 1.0]).is_err());
     assert!(Environment::new(4).is_err());
     let env = Environment::from_polygons(&[vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]]).unwrap();

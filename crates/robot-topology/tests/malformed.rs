@@ -1,5 +1,7 @@
 //! Malformed URDFs and robot descriptions: one clear error each, never a panic.
 
+#![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a failure should panic
+
 use std::path::Path;
 
 use finer_robot_topology::{
@@ -20,9 +22,7 @@ const OK_JOINT_AB: &str = r#"<joint name="j1" type="revolute"><parent link="a"/>
     <origin xyz="0 0 1"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#;
 
 fn err(text: &str) -> finer_robot_topology::RobotError {
-    urdf_from_str(text, None, None, &TopologyOptions::default())
-        .err()
-        .expect("should fail")
+    urdf_from_str(text, None, None, &TopologyOptions::default()).expect_err("should fail")
 }
 
 fn one_line(e: &finer_robot_topology::RobotError) -> String {
@@ -86,7 +86,10 @@ fn unsupported_joint_type() {
     let e = err(&urdf(
         r#"<joint name="float" type="floating"><parent link="a"/><child link="b"/></joint>"#,
     ));
-    assert_eq!(e.kind, RobotErrorKind::UnsupportedJointType("floating".into()));
+    assert_eq!(
+        e.kind,
+        RobotErrorKind::UnsupportedJointType("floating".into())
+    );
 }
 
 #[test]
@@ -148,7 +151,11 @@ fn missing_file_names_the_file() {
 fn robot_json_errors() {
     let opts = TopologyOptions::default();
     let cases = [
-        (json!({"kind": "point", "colour": "red"}), 2, "unknown field"),
+        (
+            json!({"kind": "point", "colour": "red"}),
+            2,
+            "unknown field",
+        ),
         (json!({"kind": "teleporter"}), 2, "unknown variant"),
         (json!({"kind": "disc"}), 2, "missing field"),
         (json!({"kind": "disc", "radius": -1.0}), 2, "positive"),
@@ -173,13 +180,19 @@ fn robot_json_errors() {
             "base_pose",
         ),
         (json!({"kind": "urdf", "file": "x.urdf"}), 2, "3D"),
-        (json!({"kind": "urdf", "file": "missing.urdf"}), 3, "missing.urdf"),
+        (
+            json!({"kind": "urdf", "file": "missing.urdf"}),
+            3,
+            "missing.urdf",
+        ),
         (json!({"kind": "point"}), 4, "2 or 3"),
     ];
     for (value, dim, needle) in cases {
-        let e = robot_from_value(&value, dim, None, &opts).err().unwrap_or_else(|| {
-            panic!("{value} should fail");
-        });
+        let e = robot_from_value(&value, dim, None, &opts)
+            .err()
+            .unwrap_or_else(|| {
+                panic!("{value} should fail");
+            });
         let s = one_line(&e);
         assert!(s.contains(needle), "{value}: '{s}' lacks '{needle}'");
     }
@@ -197,7 +210,10 @@ fn bad_configurations_are_errors() {
     let mut out = vec![[0.0; 3]; r.key_points().len()];
     assert!(matches!(
         r.positions(&[0.0, 1.0], &mut out).err().unwrap().kind,
-        RobotErrorKind::WrongDof { expected: 1, got: 2 }
+        RobotErrorKind::WrongDof {
+            expected: 1,
+            got: 2
+        }
     ));
     assert!(matches!(
         r.positions(&[f64::NAN], &mut out).err().unwrap().kind,

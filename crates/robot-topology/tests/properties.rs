@@ -2,6 +2,8 @@
 //! decomposition covers every bond exactly once; the Jacobian matches finite differences.
 //! Cases default to 48 per property; set `PROPTEST_CASES` for heavier runs.
 
+#![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a failure should panic
+
 use std::path::PathBuf;
 use std::sync::OnceLock;
 

@@ -1,6 +1,8 @@
 //! The real robots of `tests/data/` (example-robot-data 6.0.0): chain structure, hand-computed
 //! forward kinematics, warnings.
 
+#![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a failure should panic
+
 use std::collections::BTreeSet;
 use std::f64::consts::FRAC_PI_2;
 use std::path::PathBuf;
@@ -8,7 +10,9 @@ use std::path::PathBuf;
 use finer_robot_topology::{Robot, TopologyOptions, urdf_from_file, urdf_from_str};
 
 fn data(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(name)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(name)
 }
 
 fn load(name: &str) -> Robot {
@@ -43,13 +47,25 @@ fn junction_names(r: &Robot) -> BTreeSet<String> {
 // Hand-written rotations (independent of the crate's nalgebra code).
 type V = [f64; 3];
 fn rx(a: f64, v: V) -> V {
-    [v[0], a.cos() * v[1] - a.sin() * v[2], a.sin() * v[1] + a.cos() * v[2]]
+    [
+        v[0],
+        a.cos() * v[1] - a.sin() * v[2],
+        a.sin() * v[1] + a.cos() * v[2],
+    ]
 }
 fn ry(a: f64, v: V) -> V {
-    [a.cos() * v[0] + a.sin() * v[2], v[1], -a.sin() * v[0] + a.cos() * v[2]]
+    [
+        a.cos() * v[0] + a.sin() * v[2],
+        v[1],
+        -a.sin() * v[0] + a.cos() * v[2],
+    ]
 }
 fn rz(a: f64, v: V) -> V {
-    [a.cos() * v[0] - a.sin() * v[1], a.sin() * v[0] + a.cos() * v[1], v[2]]
+    [
+        a.cos() * v[0] - a.sin() * v[1],
+        a.sin() * v[0] + a.cos() * v[1],
+        v[2],
+    ]
 }
 fn add(a: V, b: V) -> V {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
@@ -84,9 +100,16 @@ fn ur5_is_one_open_chain() {
     assert!(!r.chains()[0].closed);
     assert!(r.topology().junctions().is_empty());
     // Every mesh is a package:// path: each link got a fallback capsule and a warning naming it.
-    for link in ["base_link", "shoulder_link", "upper_arm_link", "forearm_link"] {
+    for link in [
+        "base_link",
+        "shoulder_link",
+        "upper_arm_link",
+        "forearm_link",
+    ] {
         assert!(
-            r.warnings().iter().any(|w| w.contains(&format!("link '{link}'"))),
+            r.warnings()
+                .iter()
+                .any(|w| w.contains(&format!("link '{link}'"))),
             "no warning for {link}: {:?}",
             r.warnings()
         );
@@ -101,7 +124,10 @@ fn simple_humanoid_has_two_legs_two_arms_meeting_at_the_torso() {
     // and the waist chain joins the two junctions.
     assert_eq!(
         junction_names(&r),
-        ["CHEST", "base_link"].iter().map(|s| s.to_string()).collect()
+        ["CHEST", "base_link"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
     );
     let ends = chain_ends(&r);
     let expect = [
@@ -113,7 +139,10 @@ fn simple_humanoid_has_two_legs_two_arms_meeting_at_the_torso() {
     ];
     assert_eq!(ends.len(), expect.len(), "{ends:?}");
     for (a, b) in expect {
-        assert!(ends.contains(&(a.into(), b.into())), "missing chain {a} -> {b}: {ends:?}");
+        assert!(
+            ends.contains(&(a.into(), b.into())),
+            "missing chain {a} -> {b}: {ends:?}"
+        );
     }
     assert!(r.chains().iter().all(|c| !c.closed));
 }
@@ -124,7 +153,10 @@ fn talos_has_legs_arms_and_head_meeting_at_the_torso() {
     assert_eq!(r.dof(), 32);
     assert_eq!(
         junction_names(&r),
-        ["base_link", "torso_1_joint"].iter().map(|s| s.to_string()).collect()
+        ["base_link", "torso_1_joint"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
     );
     let ends = chain_ends(&r);
     let expect = [
@@ -137,18 +169,30 @@ fn talos_has_legs_arms_and_head_meeting_at_the_torso() {
     ];
     assert_eq!(ends.len(), expect.len(), "{ends:?}");
     for (a, b) in expect {
-        assert!(ends.contains(&(a.into(), b.into())), "missing chain {a} -> {b}: {ends:?}");
+        assert!(
+            ends.contains(&(a.into(), b.into())),
+            "missing chain {a} -> {b}: {ends:?}"
+        );
     }
     // The head chain passes the head joint; the arm chains pass the elbows.
     let through = |joint: &str| {
         let k = r.key_point(joint).unwrap();
-        r.chains().iter().position(|c| c.key_points.contains(&k)).unwrap()
+        r.chains()
+            .iter()
+            .position(|c| c.key_points.contains(&k))
+            .unwrap()
     };
     assert_eq!(through("head_1_joint"), through("rgbd_joint"));
-    assert_eq!(through("arm_left_4_joint"), through("gripper_left_base_link_joint"));
+    assert_eq!(
+        through("arm_left_4_joint"),
+        through("gripper_left_base_link_joint")
+    );
     assert_eq!(through("leg_left_4_joint"), through("leg_left_6_link:end"));
     // torso_2_joint has zero offset from torso_1_joint: one key point with an alias.
-    assert_eq!(r.key_point("torso_2_joint").unwrap(), r.key_point("torso_1_joint").unwrap());
+    assert_eq!(
+        r.key_point("torso_2_joint").unwrap(),
+        r.key_point("torso_1_joint").unwrap()
+    );
 }
 
 #[test]
@@ -196,11 +240,22 @@ fn talos_loads_and_its_malformed_mesh_scale_warns_naming_the_link() {
     live.push_str(rest);
     assert_eq!(uncommented, 2);
     let r = urdf_from_str(&live, None, None, &TopologyOptions::default()).unwrap();
-    let scale_warnings: Vec<&String> =
-        r.warnings().iter().filter(|w| w.contains("${reflect*1}")).collect();
+    let scale_warnings: Vec<&String> = r
+        .warnings()
+        .iter()
+        .filter(|w| w.contains("${reflect*1}"))
+        .collect();
     assert_eq!(scale_warnings.len(), 2, "{:?}", r.warnings());
-    assert!(scale_warnings[0].contains("link 'leg_left_6_link'"), "{}", scale_warnings[0]);
-    assert!(scale_warnings[1].contains("link 'leg_right_6_link'"), "{}", scale_warnings[1]);
+    assert!(
+        scale_warnings[0].contains("link 'leg_left_6_link'"),
+        "{}",
+        scale_warnings[0]
+    );
+    assert!(
+        scale_warnings[1].contains("link 'leg_right_6_link'"),
+        "{}",
+        scale_warnings[1]
+    );
     // Same structure as before.
     assert_eq!(chain_ends(&r), chain_ends(&plain));
 }
@@ -221,12 +276,16 @@ fn panda_key_points_match_hand_computed_kinematics() {
         // joint4 origin = link3 * (0.0825, 0, 0).
         let link2 = |v: V| add([0.0, 0.0, 0.333], rz(a1, rx(-FRAC_PI_2, rz(a2, v))));
         assert_close(p[j3], link2([0.0, -0.316, 0.0]), "panda_joint3");
-        let in_link2 = add([0.0, -0.316, 0.0], rx(FRAC_PI_2, rz(a3, [0.0825, 0.0, 0.0])));
+        let in_link2 = add(
+            [0.0, -0.316, 0.0],
+            rx(FRAC_PI_2, rz(a3, [0.0825, 0.0, 0.0])),
+        );
         assert_close(p[j4], link2(in_link2), "panda_joint4");
     }
 }
 
 #[test]
+#[allow(clippy::approx_constant)] // 1.57079632679 is the URDF's literal, not pi/2
 fn ur5_key_points_match_hand_computed_kinematics_with_a_base_pose() {
     // Base moved to (1, 2, 0.5) and turned 90 degrees about z.
     let h = std::f64::consts::FRAC_PI_4;

@@ -1,5 +1,7 @@
 //! Reading robots from scene objects, `*.robot.json` and `*.scene.json` files; the report.
 
+#![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a failure should panic
+
 use std::path::PathBuf;
 
 use finer_robot_topology::{
@@ -29,7 +31,13 @@ fn scene_format_example_chain() {
     // 5 joint key points + 3 extra per 1 m link at spacing 0.25.
     assert_eq!(r.key_points().len(), 5 + 4 * 3);
     assert_eq!(r.chains().len(), 1);
-    assert!(matches!(r.model(), RobotModel::PlanarChain { free_base: true, .. }));
+    assert!(matches!(
+        r.model(),
+        RobotModel::PlanarChain {
+            free_base: true,
+            ..
+        }
+    ));
     assert!(r.bonds().iter().all(|b| (b.radius - 0.05).abs() < 1e-12));
 }
 
@@ -92,13 +100,18 @@ fn urdf_in_a_scene_resolves_relative_to_the_scene() {
     assert_eq!(p[r.root()], [0.5, 0.0, 0.0]);
     // A robot file with a dim and meta.
     let rpath = d.join("disc.robot.json");
-    std::fs::write(&rpath, r#"{"kind": "disc", "radius": 0.3, "dim": 3, "meta": {"by": "me"}}"#)
-        .unwrap();
+    std::fs::write(
+        &rpath,
+        r#"{"kind": "disc", "radius": 0.3, "dim": 3, "meta": {"by": "me"}}"#,
+    )
+    .unwrap();
     let r = robot_from_path(&rpath, &TopologyOptions::default()).unwrap();
     assert_eq!(r.dim(), 3);
     // JSON syntax errors carry the file, line and column.
     std::fs::write(&rpath, "{\"kind\": \"disc\",\n \"radius\": }").unwrap();
-    let e = robot_from_path(&rpath, &TopologyOptions::default()).err().unwrap();
+    let e = robot_from_path(&rpath, &TopologyOptions::default())
+        .err()
+        .unwrap();
     let s = e.to_string();
     assert!(s.contains("disc.robot.json") && s.contains("line 2"), "{s}");
     std::fs::remove_dir_all(&d).ok();

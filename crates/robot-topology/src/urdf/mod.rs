@@ -26,9 +26,7 @@ use parry3d_f64::shape::SharedShape;
 use crate::body::{Body, BodyShape, Shapes3, to_pose};
 use crate::error::{Result, RobotError, RobotErrorKind};
 use crate::kinematics::{Frame, Kinematics, Motion};
-use crate::robot::{
-    Anchor, RawBond, RawKeyPoint, RawRobot, Robot, RobotModel, TopologyOptions,
-};
+use crate::robot::{Anchor, RawBond, RawKeyPoint, RawRobot, Robot, RobotModel, TopologyOptions};
 use crate::topology::{BondKind, KeyPointKind};
 
 /// Reads a URDF file. Meshes are resolved relative to the file's directory.
@@ -41,9 +39,8 @@ pub fn urdf_from_file(
     base_pose: Option<[f64; 7]>,
     options: &TopologyOptions,
 ) -> Result<Robot> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        RobotError::bare(RobotErrorKind::Io(e.to_string())).in_file(path)
-    })?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| RobotError::bare(RobotErrorKind::Io(e.to_string())).in_file(path))?;
     let dir = path.parent().map(Path::to_path_buf);
     urdf_from_str(&text, dir.as_deref(), base_pose, options)
         .map(|mut r| {
@@ -67,9 +64,8 @@ pub fn urdf_from_str(
 ) -> Result<Robot> {
     options.validate()?;
     let pre = prepass::prepass(text)?;
-    let urdf = urdf_rs::read_from_string(&pre.text).map_err(|e| {
-        RobotError::bare(RobotErrorKind::Syntax(format!("invalid URDF: {e}")))
-    })?;
+    let urdf = urdf_rs::read_from_string(&pre.text)
+        .map_err(|e| RobotError::bare(RobotErrorKind::Syntax(format!("invalid URDF: {e}"))))?;
     let base = base_isometry(base_pose)?;
     let mut raw = build(&urdf, mesh_dir, base, options)?;
     let mut warnings = pre.warnings;
@@ -106,7 +102,10 @@ fn finite3(v: &[f64; 3], object: &str, what: &str) -> Result<()> {
     if v.iter().all(|x| x.is_finite()) {
         Ok(())
     } else {
-        Err(RobotError::new(object, RobotErrorKind::NotFinite(what.into())))
+        Err(RobotError::new(
+            object,
+            RobotErrorKind::NotFinite(what.into()),
+        ))
     }
 }
 
@@ -122,7 +121,9 @@ fn pose_iso(p: &urdf_rs::Pose) -> Isometry3<f64> {
 fn is_movable(t: &urdf_rs::JointType) -> bool {
     matches!(
         t,
-        urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous | urdf_rs::JointType::Prismatic
+        urdf_rs::JointType::Revolute
+            | urdf_rs::JointType::Continuous
+            | urdf_rs::JointType::Prismatic
     )
 }
 
@@ -180,7 +181,10 @@ fn check_tree(urdf: &urdf_rs::Robot) -> Result<Tree> {
             )
         })?;
         if p == c {
-            return Err(RobotError::new(object, RobotErrorKind::Cycle(joint.child.link.clone())));
+            return Err(RobotError::new(
+                object,
+                RobotErrorKind::Cycle(joint.child.link.clone()),
+            ));
         }
         if let Some(other) = parent_joint[c] {
             return Err(RobotError::new(
@@ -226,7 +230,9 @@ fn check_tree(urdf: &urdf_rs::Robot) -> Result<Tree> {
             }
         }
     }
-    let roots: Vec<usize> = (0..links.len()).filter(|&i| parent_joint[i].is_none()).collect();
+    let roots: Vec<usize> = (0..links.len())
+        .filter(|&i| parent_joint[i].is_none())
+        .collect();
     if roots.is_empty() {
         return Err(RobotError::new(
             "robot",
@@ -247,7 +253,10 @@ fn check_tree(urdf: &urdf_rs::Robot) -> Result<Tree> {
         let mut reached = vec![false; links.len()];
         order.iter().for_each(|&l| reached[l] = true);
         if roots.len() > 1 {
-            let names: Vec<String> = roots.iter().map(|&r| format!("'{}'", links[r].name)).collect();
+            let names: Vec<String> = roots
+                .iter()
+                .map(|&r| format!("'{}'", links[r].name))
+                .collect();
             return Err(RobotError::new(
                 "robot",
                 RobotErrorKind::SeveralRoots(names.join(", ")),
@@ -303,7 +312,11 @@ fn link_primitives(
         match &c.geometry {
             urdf_rs::Geometry::Box { size } => {
                 let [x, y, z] = **size;
-                let (x, y, z) = (nonneg(x, "box size")?, nonneg(y, "box size")?, nonneg(z, "box size")?);
+                let (x, y, z) = (
+                    nonneg(x, "box size")?,
+                    nonneg(y, "box size")?,
+                    nonneg(z, "box size")?,
+                );
                 prims.push(Primitive {
                     local: o,
                     shape: SharedShape::cuboid(x / 2.0, y / 2.0, z / 2.0),
@@ -311,21 +324,36 @@ fn link_primitives(
                 });
             }
             urdf_rs::Geometry::Cylinder { radius, length } => {
-                let (r, l) = (nonneg(*radius, "cylinder radius")?, nonneg(*length, "cylinder length")?);
+                let (r, l) = (
+                    nonneg(*radius, "cylinder radius")?,
+                    nonneg(*length, "cylinder length")?,
+                );
                 // parry's cylinder runs along y, URDF's along z.
-                let to_z = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2);
+                let to_z = UnitQuaternion::from_axis_angle(
+                    &Vector3::x_axis(),
+                    std::f64::consts::FRAC_PI_2,
+                );
                 prims.push(Primitive {
                     local: o * Isometry3::from_parts(Translation3::identity(), to_z),
                     shape: SharedShape::cylinder(l / 2.0, r),
-                    marks: vec![o * Point3::new(0.0, 0.0, l / 2.0), o * Point3::new(0.0, 0.0, -l / 2.0)],
+                    marks: vec![
+                        o * Point3::new(0.0, 0.0, l / 2.0),
+                        o * Point3::new(0.0, 0.0, -l / 2.0),
+                    ],
                 });
             }
             urdf_rs::Geometry::Capsule { radius, length } => {
-                let (r, l) = (nonneg(*radius, "capsule radius")?, nonneg(*length, "capsule length")?);
+                let (r, l) = (
+                    nonneg(*radius, "capsule radius")?,
+                    nonneg(*length, "capsule length")?,
+                );
                 prims.push(Primitive {
                     local: o,
                     shape: SharedShape::capsule_z(l / 2.0, r),
-                    marks: vec![o * Point3::new(0.0, 0.0, l / 2.0), o * Point3::new(0.0, 0.0, -l / 2.0)],
+                    marks: vec![
+                        o * Point3::new(0.0, 0.0, l / 2.0),
+                        o * Point3::new(0.0, 0.0, -l / 2.0),
+                    ],
                 });
             }
             urdf_rs::Geometry::Sphere { radius } => {
@@ -398,7 +426,11 @@ fn load_mesh_hull(
                 .map(|c| [c[0] as f64, c[1] as f64, c[2] as f64])
                 .collect()
         }
-        _ => return Err(format!("has an unsupported format '{ext}' (use .stl or .obj)")),
+        _ => {
+            return Err(format!(
+                "has an unsupported format '{ext}' (use .stl or .obj)"
+            ));
+        }
     };
     let pts: Vec<PVec> = points
         .iter()
@@ -407,7 +439,8 @@ fn load_mesh_hull(
     if pts.iter().any(|p| !p.is_finite()) {
         return Err("has non-finite vertices".into());
     }
-    let shape = SharedShape::convex_hull(&pts).ok_or_else(|| "is degenerate (flat or empty)".to_string())?;
+    let shape = SharedShape::convex_hull(&pts)
+        .ok_or_else(|| "is degenerate (flat or empty)".to_string())?;
     let aabb = shape.compute_local_aabb();
     let c = aabb.center();
     Ok((shape, Point3::new(c.x, c.y, c.z)))
@@ -459,13 +492,22 @@ fn build(
             let mult = mimic.multiplier.unwrap_or(1.0);
             let off = mimic.offset.unwrap_or(0.0);
             if !mult.is_finite() || !off.is_finite() {
-                return Err(RobotError::new(object, RobotErrorKind::NotFinite("mimic multiplier or offset".into())));
+                return Err(RobotError::new(
+                    object,
+                    RobotErrorKind::NotFinite("mimic multiplier or offset".into()),
+                ));
             }
             let Some(master) = joint_index(&mimic.joint) else {
-                return Err(RobotError::invalid(object, format!("mimics joint '{}', which is not defined", mimic.joint)));
+                return Err(RobotError::invalid(
+                    object,
+                    format!("mimics joint '{}', which is not defined", mimic.joint),
+                ));
             };
             if !is_movable(&joints[master].joint_type) {
-                return Err(RobotError::invalid(object, format!("mimics joint '{}', which does not move", mimic.joint)));
+                return Err(RobotError::invalid(
+                    object,
+                    format!("mimics joint '{}', which does not move", mimic.joint),
+                ));
             }
             // value = mult * master + off, master = m' * q + c'.
             c += m * off;
@@ -649,7 +691,11 @@ fn build(
                     kp_links.push(vec![l]);
                     let k = key_points.len() - 1;
                     kp_of[l] = k;
-                    let kind = if prismatic { BondKind::Sliding } else { BondKind::Rigid };
+                    let kind = if prismatic {
+                        BondKind::Sliding
+                    } else {
+                        BondKind::Rigid
+                    };
                     bonds.push((kp_of[p], k, kind));
                 }
             }
@@ -746,7 +792,10 @@ fn build(
     let kin = Kinematics { base, frames };
     // Self-collision pairs: links on different frames, not joined by a joint, not touching at
     // the reference configuration.
-    let reference: Vec<f64> = limits.iter().map(|&[lo, hi]| 0.0f64.clamp(lo, hi)).collect();
+    let reference: Vec<f64> = limits
+        .iter()
+        .map(|&[lo, hi]| 0.0f64.clamp(lo, hi))
+        .collect();
     let mut world = vec![Isometry3::identity(); kin.frame_count()];
     kin.world_frames(&reference, &mut world);
     let poses: Vec<_> = shapes
@@ -754,7 +803,9 @@ fn build(
         .iter()
         .map(|s| to_pose(&(world[s.frame] * s.local)))
         .collect();
-    let with_shapes: Vec<usize> = (0..n_links).filter(|&l| !shapes.group_shapes[l].is_empty()).collect();
+    let with_shapes: Vec<usize> = (0..n_links)
+        .filter(|&l| !shapes.group_shapes[l].is_empty())
+        .collect();
     let adjacent = |a: usize, b: usize| {
         let parent = |x: usize| tree.parent_joint[x].map(|j| tree.parent_of[j]);
         parent(a) == Some(b) || parent(b) == Some(a)

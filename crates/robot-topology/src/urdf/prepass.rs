@@ -24,9 +24,7 @@ fn attr(e: &BytesStart<'_>, key: &[u8]) -> Result<Option<String>> {
     for a in e.attributes() {
         let a = a.map_err(|err| syntax(err.to_string()))?;
         if a.key.as_ref() == key {
-            let v = a
-                .unescape_value()
-                .map_err(|err| syntax(err.to_string()))?;
+            let v = a.unescape_value().map_err(|err| syntax(err.to_string()))?;
             return Ok(Some(v.into_owned()));
         }
     }
@@ -55,7 +53,10 @@ pub(crate) fn prepass(xml: &str) -> Result<Prepassed> {
     loop {
         let pos = reader.buffer_position();
         let event = reader.read_event().map_err(|e| {
-            syntax(format!("{e} (near byte {})", reader.error_position().max(pos)))
+            syntax(format!(
+                "{e} (near byte {})",
+                reader.error_position().max(pos)
+            ))
         })?;
         let mut replaced: Option<Event<'static>> = None;
         match &event {
@@ -80,7 +81,10 @@ pub(crate) fn prepass(xml: &str) -> Result<Prepassed> {
                             ));
                         }
                         Some(t) => {
-                            return Err(RobotError::new(object, RobotErrorKind::UnknownJointType(t)));
+                            return Err(RobotError::new(
+                                object,
+                                RobotErrorKind::UnknownJointType(t),
+                            ));
                         }
                     }
                 }
