@@ -90,6 +90,21 @@ fn panda_is_one_open_chain() {
     assert!(r.topology().junctions().is_empty());
     // Every bond is in that chain.
     assert_eq!(c.bonds.len(), r.bonds().len());
+    // The gripper fingers are folded into the hand; the chain ends on the flange axis, where
+    // the hand's collision geometry stops (0.03 m beyond the flange, panda_joint8).
+    let p = r.positions_vec(r.reference_configuration()).unwrap();
+    let (j7, j8, end) = (
+        p[r.key_point("panda_joint7").unwrap()],
+        p[r.key_point("panda_joint8").unwrap()],
+        p[r.key_point("panda_hand:end").unwrap()],
+    );
+    let d1: Vec<f64> = (0..3).map(|i| j8[i] - j7[i]).collect();
+    let d2: Vec<f64> = (0..3).map(|i| end[i] - j8[i]).collect();
+    let n = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let cos = d1.iter().zip(&d2).map(|(a, b)| a * b).sum::<f64>() / (n(&d1) * n(&d2));
+    assert!((cos - 1.0).abs() < 1e-9, "cos {cos}");
+    assert!((n(&d2) - 0.03).abs() < 1e-9, "{}", n(&d2));
+    assert_eq!(*c.key_points.last().unwrap(), r.key_point("panda_hand:end").unwrap());
 }
 
 #[test]
@@ -163,7 +178,7 @@ fn talos_has_legs_arms_and_head_meeting_at_the_torso() {
         ("base_link", "torso_1_joint"),
         ("base_link", "leg_left_6_link:end"),
         ("base_link", "leg_right_6_link:end"),
-        ("torso_1_joint", "rgbd_link:end"),
+        ("torso_1_joint", "rgbd_joint"),
         ("torso_1_joint", "gripper_left_base_link_joint"),
         ("torso_1_joint", "gripper_right_base_link_joint"),
     ];
@@ -182,7 +197,7 @@ fn talos_has_legs_arms_and_head_meeting_at_the_torso() {
             .position(|c| c.key_points.contains(&k))
             .unwrap()
     };
-    assert_eq!(through("head_1_joint"), through("rgbd_joint"));
+    assert_eq!(through("head_1_joint"), through("head_2_joint"));
     assert_eq!(
         through("arm_left_4_joint"),
         through("gripper_left_base_link_joint")

@@ -646,7 +646,19 @@ fn build(
     let active = |l: usize| kept[l] && !folded[l];
 
     // Key points and bonds.
+    // World frames at the reference configuration (zero clamped into the limits), used to orient
+    // end points along the chain.
+    let reference: Vec<f64> = limits
+        .iter()
+        .map(|&[lo, hi]| 0.0f64.clamp(lo, hi))
+        .collect();
+    let kin = Kinematics { base, frames };
+    let mut ref_world = vec![Isometry3::identity(); kin.frame_count()];
+    kin.world_frames(&reference, &mut ref_world);
+    let world_of = |frame: usize, offset: &Point3<f64>| ref_world[frame] * offset;
     let mut key_points: Vec<RawKeyPoint> = Vec::new();
+    // The key point each key point was reached from (its incoming bond), for end-point direction.
+    let mut incoming: Vec<Option<usize>> = Vec::new();
     let mut kp_links: Vec<Vec<usize>> = Vec::new();
     let mut kp_of = vec![usize::MAX; n_links];
     let mut bonds: Vec<(usize, usize, BondKind)> = Vec::new();
@@ -666,6 +678,7 @@ fn build(
                     },
                 });
                 kp_links.push(vec![l]);
+                incoming.push(None);
                 kp_of[l] = key_points.len() - 1;
             }
             Some(j) => {
@@ -689,6 +702,7 @@ fn build(
                         },
                     });
                     kp_links.push(vec![l]);
+                    incoming.push(Some(kp_of[p]));
                     let k = key_points.len() - 1;
                     kp_of[l] = k;
                     let kind = if prismatic {
@@ -701,18 +715,45 @@ fn build(
             }
         }
         let is_leaf = !tree.children[l].iter().any(|&j| active(tree.child_of[j]));
-        if is_leaf && let Some(e) = end_point[l] {
-            key_points.push(RawKeyPoint {
-                name: format!("{}:end", urdf.links[l].name),
-                kind: KeyPointKind::LinkEnd,
-                aliases: Vec::new(),
-                anchor: Anchor::Frame {
-                    frame: link_frame[l],
-                    offset: link_iso[l] * e,
-                },
-            });
-            kp_links.push(vec![l]);
-            bonds.push((kp_of[l], key_points.len() - 1, BondKind::Rigid));
+        if is_leaf && let Some(far) = end_point[l] {
+            // The end is where the link's geometry stops along the chain's last direction (the
+            // tip of an arm, the sole of a foot); no end point when nothing reaches beyond the
+            // link's origin. A lone root link takes its farthest geometry point.
+            let k = kp_of[l];
+            let pos = |i: usize| match key_points[i].anchor {
+                Anchor::Frame { frame, offset } => Some(world_of(frame, &offset)),
+                Anchor::Between { .. } => None,
+            };
+            let direction = incoming[k]
+                .and_then(|prev| Some(pos(k)? - pos(prev)?))
+                .filter(|d| d.norm() > 1e-9);
+            let end = match direction {
+                None => Some(far),
+                Some(d_world) => {
+                    let link_pose = ref_world[link_frame[l]] * link_iso[l];
+                    let d = link_pose.rotation.inverse() * d_world.normalize();
+                    let reach = prims[l]
+                        .iter()
+                        .flat_map(|p| p.marks.iter())
+                        .map(|m| m.coords.dot(&d))
+                        .fold(f64::NEG_INFINITY, f64::max);
+                    (reach > 1e-9).then(|| Point3::from(d * reach))
+                }
+            };
+            if let Some(e) = end {
+                key_points.push(RawKeyPoint {
+                    name: format!("{}:end", urdf.links[l].name),
+                    kind: KeyPointKind::LinkEnd,
+                    aliases: Vec::new(),
+                    anchor: Anchor::Frame {
+                        frame: link_frame[l],
+                        offset: link_iso[l] * e,
+                    },
+                });
+                kp_links.push(vec![l]);
+                incoming.push(Some(k));
+                bonds.push((k, key_points.len() - 1, BondKind::Rigid));
+            }
         }
     }
     // Folded links' shapes belong to the key point they were folded into.
@@ -789,15 +830,9 @@ fn build(
         }
     }
 
-    let kin = Kinematics { base, frames };
     // Self-collision pairs: links on different frames, not joined by a joint, not touching at
     // the reference configuration.
-    let reference: Vec<f64> = limits
-        .iter()
-        .map(|&[lo, hi]| 0.0f64.clamp(lo, hi))
-        .collect();
-    let mut world = vec![Isometry3::identity(); kin.frame_count()];
-    kin.world_frames(&reference, &mut world);
+    let world = &ref_world;
     let poses: Vec<_> = shapes
         .shapes
         .iter()
