@@ -103,7 +103,9 @@ fn panda_is_one_open_chain() {
     let n = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
     let cos = d1.iter().zip(&d2).map(|(a, b)| a * b).sum::<f64>() / (n(&d1) * n(&d2));
     assert!((cos - 1.0).abs() < 1e-9, "cos {cos}");
-    assert!((n(&d2) - 0.03).abs() < 1e-9, "{}", n(&d2));
+    // (0.03006: the hand cylinder is turned by rpy 1.57, not exactly pi/2, so its end reaches
+    // 0.075 * sin(0.0008) further.)
+    assert!((n(&d2) - 0.03).abs() < 1e-4, "{}", n(&d2));
     assert_eq!(*c.key_points.last().unwrap(), r.key_point("panda_hand:end").unwrap());
 }
 
