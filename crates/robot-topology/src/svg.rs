@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 
 use crate::error::Result;
 use crate::robot::Robot;
-use crate::topology::BondKind;
+use crate::topology::{BondKind, KeyPointKind};
 
 const PALETTE: [&str; 12] = [
     "#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf",
@@ -76,7 +76,7 @@ pub fn render_svg(robot: &Robot, q: &[f64], title: &str) -> Result<String> {
     let legend_w = 480.0;
     let header = 50.0;
     let chains = &topo.chains;
-    let legend_h = 30.0 + 18.0 * (chains.len() as f64 + 5.0);
+    let legend_h = 30.0 + 18.0 * (chains.len() as f64 + 7.0);
     let width = panel * views.len() as f64 + legend_w;
     let height = (panel + header).max(legend_h + header);
     let deg = topo.degrees();
@@ -162,10 +162,15 @@ pub fn render_svg(robot: &Robot, q: &[f64], title: &str) -> Result<String> {
                     s,
                     r#"<circle cx="{x:.1}" cy="{y:.1}" r="4.5" fill="white" stroke="black" stroke-width="1.5"/>"#
                 );
+            } else if topo.key_points[i].kind == KeyPointKind::Extra {
+                let _ = writeln!(
+                    s,
+                    r##"<circle cx="{x:.1}" cy="{y:.1}" r="2" fill="#aaa"/>"##
+                );
             } else {
                 let _ = writeln!(
                     s,
-                    r##"<circle cx="{x:.1}" cy="{y:.1}" r="2.5" fill="#333"/>"##
+                    r##"<circle cx="{x:.1}" cy="{y:.1}" r="3" fill="#333"/>"##
                 );
             }
             if i == topo.root || d != 2 {
@@ -209,7 +214,7 @@ pub fn render_svg(robot: &Robot, q: &[f64], title: &str) -> Result<String> {
         );
     }
     ly += 26.0;
-    let items: [(&str, &str); 4] = [
+    let items: [(&str, &str); 5] = [
         (
             r#"<rect x="X" y="Y" width="10" height="10" fill="black"/>"#,
             "root (base)",
@@ -223,8 +228,12 @@ pub fn render_svg(robot: &Robot, q: &[f64], title: &str) -> Result<String> {
             "leaf (chain tip)",
         ),
         (
-            r##"<circle cx="X" cy="Y" r="2.5" fill="#333"/>"##,
-            "key point",
+            r##"<circle cx="X" cy="Y" r="3" fill="#333"/>"##,
+            "joint key point",
+        ),
+        (
+            r##"<circle cx="X" cy="Y" r="2" fill="#aaa"/>"##,
+            "extra key point (bond spacing)",
         ),
     ];
     for (shape, label) in items {

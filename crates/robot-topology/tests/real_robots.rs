@@ -106,7 +106,10 @@ fn panda_is_one_open_chain() {
     // (0.03006: the hand cylinder is turned by rpy 1.57, not exactly pi/2, so its end reaches
     // 0.075 * sin(0.0008) further.)
     assert!((n(&d2) - 0.03).abs() < 1e-4, "{}", n(&d2));
-    assert_eq!(*c.key_points.last().unwrap(), r.key_point("panda_hand:end").unwrap());
+    assert_eq!(
+        *c.key_points.last().unwrap(),
+        r.key_point("panda_hand:end").unwrap()
+    );
 }
 
 #[test]
