@@ -15,7 +15,7 @@
 //! frames* (one per movable joint; fixed joints are folded away when loading), and every key
 //! point is either fixed in one frame or at a fixed fraction of a rigid bond. So
 //! [`Robot::positions`] is one rigid-transform product per movable joint plus one point transform
-//! per key point, without allocation: about 0.2 µs for the Panda arm (see `docs/benchmarks.md`).
+//! per key point, without allocation: about 0.25 µs for the Panda arm (see `docs/benchmarks.md`).
 //! The same frames give the Jacobian of any key point ([`Robot::jacobian`]) and place the
 //! collision shapes ([`Robot::in_collision`], counted in [`QueryCount`]).
 //!
@@ -56,7 +56,7 @@ pub use environment::{Environment, MeshData};
 pub use error::{Result, RobotError, RobotErrorKind};
 pub use models::{PlanarBase, disc_robot, planar_chain, point_robot};
 pub use report::{ReportChain, ReportKeyPoint, RobotReport, robot_report};
-pub use robot::{Robot, RobotModel, TopologyOptions};
+pub use robot::{MAX_PIECES, Robot, RobotModel, TopologyOptions};
 pub use spec::{
     robot_from_json_file, robot_from_path, robot_from_scene_file, robot_from_scene_value,
     robot_from_value,
@@ -64,3 +64,14 @@ pub use spec::{
 pub use svg::{chain_colour, render_svg};
 pub use topology::{Bond, BondKind, Chain, KeyPoint, KeyPointKind, Topology, decompose_chains};
 pub use urdf::{urdf_from_file, urdf_from_str};
+
+#[cfg(test)]
+mod tests {
+    /// The planner shares robots and environments across threads.
+    #[test]
+    fn robot_and_environment_are_send_and_sync() {
+        fn check<T: Send + Sync>() {}
+        check::<crate::Robot>();
+        check::<crate::Environment>();
+    }
+}

@@ -9,11 +9,14 @@ use crate::error::{Result, RobotError, RobotErrorKind};
 use crate::kinematics::Kinematics;
 use crate::topology::{Bond, BondKind, Chain, KeyPoint, KeyPointKind, Topology};
 
+/// At most this many pieces per bond when inserting extra key points.
+pub const MAX_PIECES: usize = 10_000;
+
 /// Parameters of the key-point construction.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TopologyOptions {
     /// Longest allowed fixed-distance bond (metres): longer rigid bonds get extra key points
-    /// spaced evenly along them. Default 0.25.
+    /// spaced evenly along them (at most [`MAX_PIECES`] pieces per bond). Default 0.25.
     pub spacing: f64,
     /// URDF only: a side branch at a junction whose reach from the junction is at most this
     /// (metres) — gripper fingers, small sensor mounts — is folded into the junction's body: its
@@ -175,7 +178,8 @@ impl RawRobot {
             let both_framed = matches!(anchors[b.a], Anchor::Frame { .. })
                 && matches!(anchors[b.b], Anchor::Frame { .. });
             let pieces = if b.kind == BondKind::Rigid && both_framed && len > options.spacing {
-                (len / options.spacing).ceil() as usize
+                // Capped so an absurd spacing cannot exhaust memory.
+                (len / options.spacing).ceil().min(MAX_PIECES as f64) as usize
             } else {
                 1
             };

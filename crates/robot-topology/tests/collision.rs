@@ -232,3 +232,31 @@ fn environment_rejects_bad_geometry() {
     let env = Environment::from_polygons(&[vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]]).unwrap();
     assert_eq!(env.len(), 1);
 }
+
+#[test]
+fn odd_meshes_never_panic() {
+    let v = vec![
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, 0.0, 1.0],
+        [0.0, -1.0, 0.0],
+    ];
+    let cases: Vec<Vec<[u32; 3]>> = vec![
+        vec![[0, 0, 1]],                       // degenerate triangle
+        vec![[0, 1, 2], [0, 1, 3], [0, 1, 4]], // three triangles on one edge (non-manifold)
+        vec![[0, 1, 2], [0, 2, 1]],            // the same triangle both ways
+        vec![[0, 1, 2]],                       // open surface
+    ];
+    let ball = disc_robot(3, 0.2).unwrap();
+    for t in cases {
+        let mut env = Environment::new(3).unwrap();
+        if env.add_mesh(&v, &t).is_ok() {
+            let mut count = QueryCount::default();
+            let _ = ball
+                .env_collision(&[0.1, 0.1, 0.1], &env, &mut count)
+                .unwrap();
+            let _ = ball.clearance(&[3.0, 3.0, 3.0], &env, &mut count).unwrap();
+        }
+    }
+}
