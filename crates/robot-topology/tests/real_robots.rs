@@ -365,3 +365,47 @@ fn bodies_have_radii_from_collision_geometry() {
     assert!(k.radius > 0.0 && k.radius <= 0.09 + 1e-9, "{}", k.radius);
     assert!(r.bonds().iter().all(|b| b.radius >= 0.0 && b.radius <= 0.1));
 }
+
+#[test]
+fn prismatic_and_mimic_joints() {
+    // base -> slider (prismatic along x from 0.5) -> follower (revolute about z, mimicking the
+    // slider with multiplier 2) -> a tip 0.3 along x.
+    let text = r#"<robot name="s">
+      <link name="base"/>
+      <link name="slider"><collision><geometry><sphere radius="0.05"/></geometry></collision></link>
+      <link name="follower"><collision><origin xyz="0.15 0 0"/><geometry><box size="0.3 0.02 0.02"/></geometry></collision></link>
+      <joint name="slide" type="prismatic"><parent link="base"/><child link="slider"/>
+        <origin xyz="0.5 0 0"/><axis xyz="1 0 0"/><limit lower="0" upper="2" effort="1" velocity="1"/></joint>
+      <joint name="turn" type="revolute"><parent link="slider"/><child link="follower"/>
+        <origin xyz="0 0 0.1"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/>
+        <mimic joint="slide" multiplier="2" offset="0.1"/></joint>
+    </robot>"#;
+    let r = urdf_from_str(text, None, None, &TopologyOptions::default()).unwrap();
+    assert_eq!(r.dof(), 1, "the mimic joint is not a configuration value");
+    assert_eq!(r.joint_names(), ["slide"]);
+    let slide = r.key_point("slide").unwrap();
+    let sliding: Vec<_> = r
+        .bonds()
+        .iter()
+        .filter(|b| b.kind == finer_robot_topology::BondKind::Sliding)
+        .collect();
+    assert_eq!(sliding.len(), 1);
+    assert!(sliding[0].a == slide || sliding[0].b == slide);
+    let end = r.key_point("follower:end").unwrap();
+    for s in [0.0, 0.7, 1.9] {
+        let p = r.positions_vec(&[s]).unwrap();
+        assert_close(p[slide], [0.5 + s, 0.0, 0.0], "slide");
+        // The follower turns by 2 s + 0.1; its geometry reaches 0.3 along its x axis.
+        let a = 2.0 * s + 0.1;
+        assert_close(
+            p[end],
+            add([0.5 + s, 0.0, 0.1], rz(a, [0.3, 0.0, 0.0])),
+            "follower end",
+        );
+        // d end / d s = x-axis + 2 * (z x (end - joint)).
+        let mut jac = vec![[0.0; 3]];
+        r.jacobian(&[s], end, &mut jac).unwrap();
+        let want = [1.0 - 2.0 * 0.3 * a.sin(), 2.0 * 0.3 * a.cos(), 0.0];
+        assert_close(jac[0], want, "jacobian");
+    }
+}

@@ -317,10 +317,25 @@ fn link_primitives(
                     nonneg(y, "box size")?,
                     nonneg(z, "box size")?,
                 );
+                // Marks: the centre and both ends of the longest axis (a box-shaped link).
+                let mut axis = Vector3::zeros();
+                let longest = x.max(y).max(z);
+                let k = if longest == x {
+                    0
+                } else if longest == y {
+                    1
+                } else {
+                    2
+                };
+                axis[k] = longest / 2.0;
                 prims.push(Primitive {
                     local: o,
                     shape: SharedShape::cuboid(x / 2.0, y / 2.0, z / 2.0),
-                    marks: vec![o * Point3::origin()],
+                    marks: vec![
+                        o * Point3::origin(),
+                        o * Point3::from(axis),
+                        o * Point3::from(-axis),
+                    ],
                 });
             }
             urdf_rs::Geometry::Cylinder { radius, length } => {
@@ -732,12 +747,20 @@ fn build(
                 Some(d_world) => {
                     let link_pose = ref_world[link_frame[l]] * link_iso[l];
                     let d = link_pose.rotation.inverse() * d_world.normalize();
-                    let reach = prims[l]
-                        .iter()
-                        .flat_map(|p| p.marks.iter())
+                    let marks = || prims[l].iter().flat_map(|p| p.marks.iter());
+                    let reach = marks()
                         .map(|m| m.coords.dot(&d))
                         .fold(f64::NEG_INFINITY, f64::max);
-                    (reach > 1e-9).then(|| Point3::from(d * reach))
+                    if reach > 1e-9 {
+                        Some(Point3::from(d * reach))
+                    } else {
+                        // The link turns away from the chain: its farthest point that does not
+                        // lie behind it.
+                        marks()
+                            .filter(|m| m.coords.dot(&d) >= -1e-9 && m.coords.norm() > 1e-9)
+                            .max_by(|a, b| a.coords.norm().total_cmp(&b.coords.norm()))
+                            .copied()
+                    }
                 }
             };
             if let Some(e) = end {
