@@ -15,6 +15,28 @@ pub(crate) struct BodyShape {
     pub local: Isometry3<f64>,
     /// The shape.
     pub shape: SharedShape,
+    /// A point inside the shape (its centre of mass), in the shape's coordinates: the
+    /// containment test for "entirely inside an obstacle".
+    pub inner: Vector,
+}
+
+impl BodyShape {
+    /// A shape with its inside point computed once.
+    pub fn new(group: usize, frame: usize, local: Isometry3<f64>, shape: SharedShape) -> Self {
+        let com = shape.mass_properties(1.0).local_com;
+        let inner = if com.is_finite() {
+            com
+        } else {
+            shape.compute_local_aabb().center()
+        };
+        BodyShape {
+            group,
+            frame,
+            local,
+            shape,
+            inner,
+        }
+    }
 }
 
 impl std::fmt::Debug for BodyShape {

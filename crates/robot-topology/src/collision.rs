@@ -109,7 +109,7 @@ impl Robot {
                 .iter()
                 .map(|s| {
                     let pose = to_pose(&(w[s.frame] * s.local));
-                    let inner = pose.transform_point(s.shape.compute_local_aabb().center());
+                    let inner = pose.transform_point(s.inner);
                     (pose, s.shape.as_ref(), inner)
                 })
                 .collect(),

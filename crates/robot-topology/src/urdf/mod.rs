@@ -813,12 +813,12 @@ fn build(
         let frame = link_frame[l];
         for p in &prims[l] {
             shapes.group_shapes[l].push(shapes.shapes.len());
-            shapes.shapes.push(BodyShape {
-                group: l,
+            shapes.shapes.push(BodyShape::new(
+                l,
                 frame,
-                local: link_iso[l] * p.local,
-                shape: p.shape.clone(),
-            });
+                link_iso[l] * p.local,
+                p.shape.clone(),
+            ));
         }
         if let Some(why) = &mesh_failures[l] {
             let mut ends: Vec<Point3<f64>> = tree.children[l]
@@ -843,12 +843,7 @@ fn build(
             ));
             for s in fallback {
                 shapes.group_shapes[l].push(shapes.shapes.len());
-                shapes.shapes.push(BodyShape {
-                    group: l,
-                    frame,
-                    local: link_iso[l],
-                    shape: s,
-                });
+                shapes.shapes.push(BodyShape::new(l, frame, link_iso[l], s));
             }
         }
     }
