@@ -15,7 +15,7 @@
 //! frames* (one per movable joint; fixed joints are folded away when loading), and every key
 //! point is either fixed in one frame or at a fixed fraction of a rigid bond. So
 //! [`Robot::positions`] is one rigid-transform product per movable joint plus one point transform
-//! per key point, without allocation: about 0.25 µs for the Panda arm (see `docs/benchmarks.md`).
+//! per key point, without allocation: about 0.3 µs for the Panda arm (see `docs/benchmarks.md`).
 //! The same frames give the Jacobian of any key point ([`Robot::jacobian`]) and place the
 //! collision shapes ([`Robot::in_collision`], counted in [`QueryCount`]).
 //!

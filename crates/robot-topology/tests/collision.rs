@@ -137,7 +137,9 @@ fn panda_against_a_box_and_itself() {
     assert!(r.env_collision(&q, &env2, &mut count).unwrap());
     // Entirely inside a large box, touching no face: still a collision.
     let mut inside = Environment::new(3).unwrap();
-    inside.add_box(&[-5.0, -5.0, -5.0], &[5.0, 5.0, 5.0]).unwrap();
+    inside
+        .add_box(&[-5.0, -5.0, -5.0], &[5.0, 5.0, 5.0])
+        .unwrap();
     assert!(r.env_collision(&q, &inside, &mut count).unwrap());
     assert_eq!(r.clearance(&q, &inside, &mut count).unwrap(), 0.0);
     // Clearance from the far box is positive and below the distance from the base to it.
