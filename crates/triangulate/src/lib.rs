@@ -33,12 +33,17 @@
 #![deny(missing_docs)]
 
 pub mod exact;
+mod incremental3;
 mod mesh2;
+mod mesh3;
 pub mod order;
 pub mod predicates;
 mod tri2;
+mod tri3;
 
+pub use incremental3::{DelaunayMesh3, Insertion3};
 pub use tri2::{Location2, NO_NEIGHBOR, Triangulation2, ValidationError, delaunay_2d};
+pub use tri3::{Location3, Triangulation3, delaunay_3d};
 
 /// Why a triangulation could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -95,6 +100,12 @@ pub enum Error {
         /// Number of points given.
         count: usize,
         /// The maximum.
+        max: usize,
+    },
+    /// The tetrahedralization would need more tetrahedron slots than 32-bit ids can address.
+    #[error("the tetrahedralization needs more than {max} tetrahedra, the supported maximum")]
+    TooManySimplices {
+        /// The maximum number of tetrahedra (ghosts included).
         max: usize,
     },
     /// A constraint segment refers to a missing point or joins a point to itself.

@@ -1,0 +1,569 @@
+//! The mutable 3D tetrahedral mesh behind [`crate::Triangulation3`] and
+//! [`crate::DelaunayMesh3`]: tetrahedra with vertex and neighbour quadruples, closed into a
+//! topological 3-sphere by *ghost* tetrahedra that share a vertex at infinity, and updated by
+//! Bowyer–Watson insertion.
+//!
+//! ```text
+//!              v3
+//!             /|\             Tetrahedron t = [v0, v1, v2, v3], positively oriented:
+//!            / | \              orient3d(v0, v1, v2, v3) > 0.
+//!           /  |  \           Facet k is the facet opposite vertex k, and
+//!          /   |   \          neighbours[t][k] is the tetrahedron across it.
+//!        v0 ---|--- v2
+//!          \   |   /          Replacing v_k by a point p gives a positive tetrahedron exactly
+//!           \  |  /           when p is on the same side of facet k as v_k.
+//!            \ | /
+//!              v1
+//! ```
+//!
+//! A ghost tetrahedron `[a, b, c, GHOST]` sits on the hull facet `(a, b, c)`, which is
+//! counter-clockwise seen from outside: `orient3d(a, b, c, p) > 0` exactly when `p` is strictly
+//! beyond it. So a ghost is "positively oriented" with the vertex at infinity in the place of an
+//! outside point, and the rule "replace vertex k by p" works for ghosts too. The ghost vertex is
+//! always stored in position 3.
+//!
+//! Neighbours are stored *packed*: `(tetrahedron << 2) | mirror`, where `mirror` is the index of
+//! the shared facet in the neighbour. That saves a search on every step of a walk or a cavity
+//! search, and limits a mesh to 2^30 tetrahedron slots ([`MAX_SLOTS`]); insertion reports
+//! [`crate::Error::TooManySimplices`] instead of going past it. Slots of deleted tetrahedra are
+//! recycled through a free list, so tetrahedron ids stay valid until the tetrahedron is destroyed.
+
+use crate::Error;
+use crate::predicates::{insphere_sos, orient3d};
+
+/// The vertex at infinity shared by all ghost tetrahedra.
+pub(crate) const GHOST: u32 = u32::MAX;
+/// No tetrahedron / no vertex.
+pub(crate) const NONE: u32 = u32::MAX;
+/// Marks the vertex quadruple of a deleted tetrahedron slot.
+const DEAD: u32 = u32::MAX - 1;
+/// Largest number of tetrahedron slots (ghosts included): neighbour ids are packed with 2 bits
+/// of facet index into a `u32`.
+pub(crate) const MAX_SLOTS: usize = 1 << 30;
+
+/// Facet `k` of a positive tetrahedron, as vertex positions ordered counter-clockwise seen from
+/// outside the tetrahedron.
+pub(crate) const FACET_OUT: [[usize; 3]; 4] = [[1, 2, 3], [0, 3, 2], [0, 1, 3], [0, 2, 1]];
+
+/// For facets `j != k`, the two vertex positions other than `j` and `k` (the edge shared by the
+/// facets opposite `j` and `k`).
+const OTHER_TWO: [[(usize, usize); 4]; 4] = [
+    [(0, 0), (2, 3), (1, 3), (1, 2)],
+    [(2, 3), (0, 0), (0, 3), (0, 2)],
+    [(1, 3), (0, 3), (0, 0), (0, 1)],
+    [(1, 2), (0, 2), (0, 1), (0, 0)],
+];
+
+/// Where a walk from a hint ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Walk {
+    /// `p` is inside or on the boundary of finite tetrahedron `t`.
+    Inside(u32),
+    /// `p` is strictly beyond the hull facet of ghost tetrahedron `t`.
+    Outside(u32),
+}
+
+/// Result of inserting a point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Inserted {
+    /// The point became a vertex.
+    New,
+    /// The point coincides with an existing vertex, which is returned.
+    Duplicate(u32),
+}
+
+/// A facet on the boundary of the cavity, with the new tetrahedron to build on it.
+#[derive(Debug, Clone, Copy)]
+struct Boundary {
+    /// The cavity tetrahedron's vertices with the facet's opposite vertex replaced by the new
+    /// point: the new tetrahedron, positively oriented.
+    v: [u32; 4],
+    /// Position of the new point in `v` (the index of the boundary facet).
+    k: u8,
+    /// The packed neighbour outside the cavity across the facet.
+    outside: u32,
+}
+
+/// Open-addressing table from an undirected edge to the new tetrahedron facet waiting for its
+/// partner, reset in O(1) per insertion by a stamp.
+#[derive(Debug, Clone, Default)]
+struct EdgeTable {
+    keys: Vec<u64>,
+    vals: Vec<u32>,
+    stamps: Vec<u32>,
+    stamp: u32,
+    bits: u32,
+}
+
+impl EdgeTable {
+    /// Prepares for up to `n` entries.
+    fn reset(&mut self, n: usize) {
+        let want = (2 * n).next_power_of_two().max(64);
+        if self.keys.len() < want {
+            self.keys = vec![0; want];
+            self.vals = vec![0; want];
+            self.stamps = vec![0; want];
+            self.stamp = 0;
+            self.bits = want.trailing_zeros();
+        }
+        self.stamp = self.stamp.wrapping_add(1);
+        if self.stamp == 0 {
+            self.stamps.iter_mut().for_each(|s| *s = 0);
+            self.stamp = 1;
+        }
+    }
+
+    /// Returns the value stored under `key` if there is one, else stores `val` under it.
+    #[inline]
+    fn pair(&mut self, key: u64, val: u32) -> Option<u32> {
+        let mask = self.keys.len() - 1;
+        let mut i = (key.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> (64 - self.bits)) as usize;
+        loop {
+            if self.stamps[i] != self.stamp {
+                self.stamps[i] = self.stamp;
+                self.keys[i] = key;
+                self.vals[i] = val;
+                return None;
+            }
+            if self.keys[i] == key {
+                return Some(self.vals[i]);
+            }
+            i = (i + 1) & mask;
+        }
+    }
+}
+
+#[inline(always)]
+fn edge_key(a: u32, b: u32) -> u64 {
+    let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+    (u64::from(lo) << 32) | u64::from(hi)
+}
+
+/// Mutable tetrahedral mesh with ghost tetrahedra (see the module documentation).
+#[derive(Debug, Clone)]
+pub(crate) struct Mesh3 {
+    /// All points; vertex ids are indices into this.
+    pub(crate) pts: Vec<[f64; 3]>,
+    /// Vertex quadruples, positively oriented; `[DEAD; 4]` for free slots.
+    pub(crate) tv: Vec<[u32; 4]>,
+    /// Packed neighbours: `tn[t][k] = (u << 2) | m` when `u` is across facet `k` of `t` and the
+    /// same facet is facet `m` of `u`.
+    pub(crate) tn: Vec<[u32; 4]>,
+    /// For each point, one live tetrahedron incident to it, or `NONE` if it is not a vertex.
+    /// Maintained only while `track_vertices` is set (bulk builds rebuild it at the end).
+    pub(crate) vt: Vec<u32>,
+    track_vertices: bool,
+    free: Vec<u32>,
+    /// Number of live tetrahedra, ghosts included.
+    live: usize,
+    /// Number of live ghost tetrahedra.
+    ghosts: usize,
+    /// Start of the next walk.
+    last: u32,
+    rng: u32,
+    // Scratch, kept to avoid allocation per insertion.
+    mark: Vec<u32>,
+    generation: u32,
+    stack: Vec<u32>,
+    cavity: Vec<u32>,
+    boundary: Vec<Boundary>,
+    table: EdgeTable,
+    /// Tetrahedra created by the last insertion.
+    pub(crate) created: Vec<u32>,
+}
+
+/// Xorshift32 step.
+#[inline(always)]
+pub(crate) fn xorshift(state: &mut u32) -> u32 {
+    let mut x = *state;
+    x ^= x << 13;
+    x ^= x >> 17;
+    x ^= x << 5;
+    *state = x;
+    x
+}
+
+impl Mesh3 {
+    /// A mesh of one positively oriented tetrahedron `a, b, c, d` of `pts` and its four ghosts.
+    pub(crate) fn new(pts: Vec<[f64; 3]>, a: u32, b: u32, c: u32, d: u32) -> Self {
+        debug_assert!(
+            orient3d(
+                &pts[a as usize],
+                &pts[b as usize],
+                &pts[c as usize],
+                &pts[d as usize]
+            ) > 0.0
+        );
+        let n = pts.len();
+        let cap = 7 * n + 16;
+        let mut m = Mesh3 {
+            pts,
+            tv: Vec::with_capacity(cap),
+            tn: Vec::with_capacity(cap),
+            vt: vec![NONE; n],
+            track_vertices: true,
+            free: Vec::new(),
+            live: 0,
+            ghosts: 0,
+            last: 0,
+            rng: 0x9e37_79b9,
+            mark: Vec::new(),
+            generation: 0,
+            stack: Vec::new(),
+            cavity: Vec::new(),
+            boundary: Vec::new(),
+            table: EdgeTable::default(),
+            created: Vec::new(),
+        };
+        let v = [a, b, c, d];
+        let t0 = m.alloc(v);
+        let mut ghosts = [0u32; 4];
+        for (k, g) in ghosts.iter_mut().enumerate() {
+            let f = FACET_OUT[k];
+            *g = m.alloc([v[f[0]], v[f[1]], v[f[2]], GHOST]);
+        }
+        // Link every pair of the five tetrahedra that shares a facet (three vertices).
+        let all = [t0, ghosts[0], ghosts[1], ghosts[2], ghosts[3]];
+        for &s in &all {
+            for &u in &all {
+                if s == u {
+                    continue;
+                }
+                let sv = m.tv[s as usize];
+                let uv = m.tv[u as usize];
+                let shared = sv.iter().filter(|x| uv.contains(x)).count();
+                if shared == 3 {
+                    let ks = (0..4).find(|&k| !uv.contains(&sv[k])).unwrap_or(0);
+                    let ku = (0..4).find(|&k| !sv.contains(&uv[k])).unwrap_or(0);
+                    m.tn[s as usize][ks] = (u << 2) | ku as u32;
+                }
+            }
+        }
+        for x in v {
+            m.vt[x as usize] = t0;
+        }
+        m.last = t0;
+        m
+    }
+
+    #[inline]
+    fn alloc(&mut self, v: [u32; 4]) -> u32 {
+        self.live += 1;
+        if v[3] == GHOST {
+            self.ghosts += 1;
+        }
+        if let Some(t) = self.free.pop() {
+            self.tv[t as usize] = v;
+            t
+        } else {
+            self.tv.push(v);
+            self.tn.push([NONE; 4]);
+            (self.tv.len() - 1) as u32
+        }
+    }
+
+    #[inline]
+    fn release(&mut self, t: u32) {
+        if self.tv[t as usize][3] == GHOST {
+            self.ghosts -= 1;
+        }
+        self.tv[t as usize] = [DEAD; 4];
+        self.live -= 1;
+        self.free.push(t);
+    }
+
+    /// Whether slot `t` exists and holds a live tetrahedron.
+    #[inline]
+    pub(crate) fn is_alive(&self, t: u32) -> bool {
+        (t as usize) < self.tv.len() && self.tv[t as usize][0] != DEAD
+    }
+
+    /// Whether live tetrahedron `t` is a ghost.
+    #[inline]
+    pub(crate) fn is_ghost(&self, t: u32) -> bool {
+        self.tv[t as usize][3] == GHOST
+    }
+
+    /// Number of live finite tetrahedra.
+    pub(crate) fn finite_count(&self) -> usize {
+        self.live - self.ghosts
+    }
+
+    /// Number of live ghost tetrahedra (= hull facets).
+    pub(crate) fn ghost_count(&self) -> usize {
+        self.ghosts
+    }
+
+    /// Number of slots (for sizing per-tetrahedron arrays).
+    pub(crate) fn slots(&self) -> usize {
+        self.tv.len()
+    }
+
+    /// Stops maintaining the vertex → tetrahedron map (for bulk builds; see
+    /// [`Self::rebuild_vertex_map`]).
+    pub(crate) fn set_track_vertices(&mut self, on: bool) {
+        self.track_vertices = on;
+    }
+
+    /// Recomputes the vertex → tetrahedron map, preferring finite tetrahedra.
+    pub(crate) fn rebuild_vertex_map(&mut self) {
+        self.vt.iter_mut().for_each(|x| *x = NONE);
+        for t in 0..self.tv.len() {
+            let v = self.tv[t];
+            if v[0] == DEAD {
+                continue;
+            }
+            let ghost = v[3] == GHOST;
+            for &x in &v {
+                if x == GHOST {
+                    continue;
+                }
+                let slot = &mut self.vt[x as usize];
+                if *slot == NONE || !ghost {
+                    *slot = t as u32;
+                }
+            }
+        }
+    }
+
+    /// A live tetrahedron to start a walk from: `hint` if it is live, else the last one created.
+    fn start(&self, hint: u32) -> u32 {
+        if self.is_alive(hint) {
+            return hint;
+        }
+        if self.is_alive(self.last) {
+            return self.last;
+        }
+        (0..self.tv.len() as u32)
+            .find(|&t| self.is_alive(t))
+            .unwrap_or(0)
+    }
+
+    /// Remembering stochastic walk (Devillers, Pion and Teillaud, "Walking in a triangulation",
+    /// 2002) from `hint` towards `p`; terminates with probability 1 on any triangulation.
+    pub(crate) fn walk_with(&self, p: &[f64; 3], hint: u32, rng: &mut u32) -> Walk {
+        let mut t = self.start(hint);
+        if self.is_ghost(t) {
+            t = self.tn[t as usize][3] >> 2;
+        }
+        let mut came_from = NONE;
+        loop {
+            let v = self.tv[t as usize];
+            let q = [
+                &self.pts[v[0] as usize],
+                &self.pts[v[1] as usize],
+                &self.pts[v[2] as usize],
+                &self.pts[v[3] as usize],
+            ];
+            let r = xorshift(rng) as usize;
+            let mut moved = false;
+            for i in 0..4 {
+                let k = (r + i) & 3;
+                let nb = self.tn[t as usize][k] >> 2;
+                if nb == came_from {
+                    continue;
+                }
+                let mut s = q;
+                s[k] = p;
+                if orient3d(s[0], s[1], s[2], s[3]) < 0.0 {
+                    if self.is_ghost(nb) {
+                        return Walk::Outside(nb);
+                    }
+                    came_from = t;
+                    t = nb;
+                    moved = true;
+                    break;
+                }
+            }
+            if !moved {
+                // The facet we came through need not be re-tested: p is on its far side or on it.
+                return Walk::Inside(t);
+            }
+        }
+    }
+
+    /// [`Self::walk_with`] with the mesh's own generator, starting from the last insertion when
+    /// `hint` is not live.
+    pub(crate) fn walk(&mut self, p: &[f64; 3], hint: u32) -> Walk {
+        let mut rng = self.rng;
+        let w = self.walk_with(p, hint, &mut rng);
+        self.rng = rng;
+        w
+    }
+
+    /// Whether point `p` is in conflict with live tetrahedron `t`: strictly inside its
+    /// (perturbed) circumsphere; for a ghost on hull facet `F`, strictly beyond `F`, or coplanar
+    /// with `F` and inside its (perturbed) circumcircle.
+    ///
+    /// For `p` coplanar with `F` the ghost's test is the in-sphere test of the finite tetrahedron
+    /// on the other side of `F`: a sphere through `F` meets `F`'s plane in `F`'s circumcircle, and
+    /// under the perturbation the fourth vertex's coefficient vanishes (it multiplies the
+    /// orientation of `F` and `p`, zero), so what remains is the in-plane rule. That is the same
+    /// answer as the limit of a far point beyond `F` (see `docs/triangulate.md`), so the ghost
+    /// and the finite tetrahedron always agree about a coplanar point and no flat tetrahedron
+    /// is ever built.
+    #[inline]
+    pub(crate) fn in_conflict(&self, t: u32, p: &[f64; 3]) -> bool {
+        let v = self.tv[t as usize];
+        let a = &self.pts[v[0] as usize];
+        let b = &self.pts[v[1] as usize];
+        let c = &self.pts[v[2] as usize];
+        if v[3] == GHOST {
+            let o = orient3d(a, b, c, p);
+            if o != 0.0 {
+                return o > 0.0;
+            }
+            let inner = self.tn[t as usize][3] >> 2;
+            let w = self.tv[inner as usize];
+            insphere_sos(
+                &self.pts[w[0] as usize],
+                &self.pts[w[1] as usize],
+                &self.pts[w[2] as usize],
+                &self.pts[w[3] as usize],
+                p,
+            ) > 0
+        } else {
+            insphere_sos(a, b, c, &self.pts[v[3] as usize], p) > 0
+        }
+    }
+
+    fn next_generation(&mut self) -> (u32, u32) {
+        if self.mark.len() < self.tv.len() {
+            self.mark.resize(self.tv.len() + self.tv.len() / 2 + 16, 0);
+        }
+        self.generation = self.generation.wrapping_add(2);
+        if self.generation < 2 {
+            self.mark.iter_mut().for_each(|m| *m = 0);
+            self.generation = 2;
+        }
+        (self.generation, self.generation + 1)
+    }
+
+    /// Inserts point `i` (an index into `pts`) by Bowyer–Watson.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::TooManySimplices`] if the mesh would outgrow [`MAX_SLOTS`]; the mesh is then
+    /// unchanged.
+    pub(crate) fn insert(&mut self, i: u32) -> Result<Inserted, Error> {
+        let p = self.pts[i as usize];
+        let seed = match self.walk(&p, self.last) {
+            Walk::Inside(t) => {
+                for &v in &self.tv[t as usize] {
+                    if self.pts[v as usize] == p {
+                        return Ok(Inserted::Duplicate(v));
+                    }
+                }
+                t
+            }
+            Walk::Outside(t) => t,
+        };
+        self.insert_from_seed(i, seed)?;
+        Ok(Inserted::New)
+    }
+
+    /// Bowyer–Watson insertion of point `i`, not yet a vertex, whose conflict region contains
+    /// tetrahedron `seed`.
+    pub(crate) fn insert_from_seed(&mut self, i: u32, seed: u32) -> Result<(), Error> {
+        let p = self.pts[i as usize];
+        let (g_in, g_out) = self.next_generation();
+        self.cavity.clear();
+        self.boundary.clear();
+        self.stack.clear();
+        self.mark[seed as usize] = g_in;
+        self.stack.push(seed);
+        while let Some(t) = self.stack.pop() {
+            self.cavity.push(t);
+            let tn = self.tn[t as usize];
+            for (k, &nbp) in tn.iter().enumerate() {
+                let nb = nbp >> 2;
+                let m = self.mark[nb as usize];
+                if m == g_in {
+                    continue;
+                }
+                let conflict = m != g_out && self.in_conflict(nb, &p);
+                if conflict {
+                    self.mark[nb as usize] = g_in;
+                    self.stack.push(nb);
+                } else {
+                    self.mark[nb as usize] = g_out;
+                    let mut v = self.tv[t as usize];
+                    v[k] = i;
+                    self.boundary.push(Boundary {
+                        v,
+                        k: k as u8,
+                        outside: nbp,
+                    });
+                }
+            }
+        }
+        let needed = self.boundary.len();
+        let reusable = self.cavity.len() + self.free.len();
+        if needed > reusable && self.tv.len() + (needed - reusable) > MAX_SLOTS {
+            return Err(Error::TooManySimplices { max: MAX_SLOTS });
+        }
+        for idx in 0..self.cavity.len() {
+            let t = self.cavity[idx];
+            self.release(t);
+        }
+        self.table.reset(3 * needed / 2 + 8);
+        self.created.clear();
+        for bi in 0..self.boundary.len() {
+            let Boundary { v, k, outside } = self.boundary[bi];
+            let k = k as usize;
+            let nt = self.alloc(v);
+            self.created.push(nt);
+            self.tn[nt as usize][k] = outside;
+            self.tn[(outside >> 2) as usize][(outside & 3) as usize] = (nt << 2) | k as u32;
+            for j in 0..4 {
+                if j == k {
+                    continue;
+                }
+                let (x, y) = OTHER_TWO[j][k];
+                let here = (nt << 2) | j as u32;
+                if let Some(there) = self.table.pair(edge_key(v[x], v[y]), here) {
+                    self.tn[nt as usize][j] = there;
+                    self.tn[(there >> 2) as usize][(there & 3) as usize] = here;
+                }
+            }
+            if self.track_vertices {
+                for &x in &v {
+                    if x != GHOST {
+                        self.vt[x as usize] = nt;
+                    }
+                }
+            }
+        }
+        self.last = self.created[0];
+        Ok(())
+    }
+
+    /// Appends a point that is not yet a vertex, returning its id.
+    pub(crate) fn push_point(&mut self, p: [f64; 3]) -> u32 {
+        self.pts.push(p);
+        self.vt.push(NONE);
+        (self.pts.len() - 1) as u32
+    }
+
+    /// Removes the last point, which must not be a vertex (undoes [`Self::push_point`]).
+    pub(crate) fn pop_point(&mut self) {
+        self.pts.pop();
+        self.vt.pop();
+    }
+
+    /// Iterates over live finite tetrahedron ids.
+    pub(crate) fn finite_tetrahedra(&self) -> impl Iterator<Item = u32> + '_ {
+        (0..self.tv.len() as u32).filter(move |&t| {
+            let v = self.tv[t as usize];
+            v[0] != DEAD && v[3] != GHOST
+        })
+    }
+
+    /// Iterates over live ghost tetrahedron ids.
+    pub(crate) fn ghost_tetrahedra(&self) -> impl Iterator<Item = u32> + '_ {
+        (0..self.tv.len() as u32).filter(move |&t| {
+            let v = self.tv[t as usize];
+            v[0] != DEAD && v[3] == GHOST
+        })
+    }
+}
