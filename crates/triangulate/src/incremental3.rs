@@ -60,7 +60,10 @@ impl DelaunayMesh3 {
     ///
     /// As [`crate::delaunay_3d`].
     pub fn new(points: &[[f64; 3]]) -> Result<Self, Error> {
-        let (mut mesh, representative) = build_mesh(points)?;
+        let built = build_mesh(points)?;
+        let representative = built.representative;
+        let mut mesh = built.mesh;
+        mesh.relabel(&built.order, points.to_vec());
         mesh.rebuild_vertex_map();
         mesh.set_track_vertices(true);
         Ok(DelaunayMesh3 {
@@ -108,7 +111,7 @@ impl DelaunayMesh3 {
         }
         let seed = match self.mesh.walk(&p, hint) {
             Walk::Inside(t) => {
-                for &v in &self.mesh.tv[t as usize] {
+                for &v in &self.mesh.tets[t as usize].v {
                     if self.mesh.pts[v as usize] == p {
                         self.mesh.created.clear();
                         return Ok(Insertion3::Duplicate(v));
@@ -162,14 +165,14 @@ impl DelaunayMesh3 {
     pub fn tetrahedra(&self) -> impl Iterator<Item = (u32, [u32; 4])> + '_ {
         self.mesh
             .finite_tetrahedra()
-            .map(|t| (t, self.mesh.tv[t as usize]))
+            .map(|t| (t, self.mesh.tets[t as usize].v))
     }
 
     /// The vertices of tetrahedron `t` (positively oriented), or `None` if `t` is not a live
     /// tetrahedron.
     pub fn tetrahedron(&self, t: u32) -> Option<[u32; 4]> {
         if self.is_tetrahedron(t) {
-            Some(self.mesh.tv[t as usize])
+            Some(self.mesh.tets[t as usize].v)
         } else {
             None
         }
@@ -186,7 +189,7 @@ impl DelaunayMesh3 {
         if !self.is_tetrahedron(t) {
             return None;
         }
-        Some(self.mesh.tn[t as usize].map(|u| {
+        Some(self.mesh.tets[t as usize].n.map(|u| {
             let u = u >> 2;
             if self.mesh.is_ghost(u) {
                 NO_NEIGHBOR
@@ -205,7 +208,7 @@ impl DelaunayMesh3 {
         }
         if self.mesh.is_ghost(t) {
             // The finite tetrahedron under a ghost's hull facet has the same finite vertices.
-            Some(self.mesh.tn[t as usize][3] >> 2)
+            Some(self.mesh.tets[t as usize].n[3] >> 2)
         } else {
             Some(t)
         }
@@ -227,12 +230,12 @@ impl DelaunayMesh3 {
         let mut rng = (p[0].to_bits() ^ p[1].to_bits().rotate_left(21)) as u32 | 1;
         match self.mesh.walk_with(&p, hint, &mut rng) {
             Walk::Inside(t) => {
-                let v = self.mesh.tv[t as usize];
+                let v = self.mesh.tets[t as usize].v;
                 let q = v.map(|x| &self.mesh.pts[x as usize]);
                 classify_inside(t, v, q, &p)
             }
             Walk::Outside(g) => {
-                let inner = self.mesh.tn[g as usize][3];
+                let inner = self.mesh.tets[g as usize].n[3];
                 Location3::Outside {
                     tetrahedron: inner >> 2,
                     facet: (inner & 3) as u8,
@@ -244,8 +247,8 @@ impl DelaunayMesh3 {
     /// The hull facets as `(tetrahedron, facet)` pairs.
     pub fn hull_facets(&self) -> impl Iterator<Item = (u32, u8)> + '_ {
         self.mesh.ghost_tetrahedra().map(|g| {
-            let inner = self.mesh.tn[g as usize][3];
-            debug_assert_eq!(self.mesh.tv[g as usize][3], GHOST);
+            let inner = self.mesh.tets[g as usize].n[3];
+            debug_assert_eq!(self.mesh.tets[g as usize].v[3], GHOST);
             (inner >> 2, (inner & 3) as u8)
         })
     }
@@ -253,7 +256,12 @@ impl DelaunayMesh3 {
     /// A compact [`Triangulation3`] of the current mesh (tetrahedra renumbered densely, in
     /// increasing order of their ids here).
     pub fn to_triangulation(&self) -> Triangulation3 {
-        Triangulation3::from_mesh(&self.mesh, &self.representative)
+        Triangulation3::from_mesh(
+            &self.mesh,
+            None,
+            self.mesh.pts.clone(),
+            &self.representative,
+        )
     }
 
     /// Checks every invariant of the current mesh ([`Triangulation3::validate`] of

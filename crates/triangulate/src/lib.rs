@@ -33,6 +33,7 @@
 #![deny(missing_docs)]
 
 pub mod exact;
+mod filter3;
 mod incremental3;
 mod mesh2;
 mod mesh3;

@@ -29,7 +29,7 @@
 //! recycled through a free list, so tetrahedron ids stay valid until the tetrahedron is destroyed.
 
 use crate::Error;
-use crate::predicates::{insphere_sos, orient3d};
+use crate::filter3::{insphere_sos, orient3d_sign};
 
 /// The vertex at infinity shared by all ghost tetrahedra.
 pub(crate) const GHOST: u32 = u32::MAX;
@@ -139,16 +139,25 @@ fn edge_key(a: u32, b: u32) -> u64 {
     (u64::from(lo) << 32) | u64::from(hi)
 }
 
+/// One tetrahedron slot: vertices and packed neighbours side by side, so that one cache line
+/// serves both (the cavity search is bound by memory latency).
+#[derive(Debug, Clone, Copy)]
+#[repr(C, align(32))]
+pub(crate) struct Tet {
+    /// Vertices, positively oriented; `[DEAD; 4]` for a free slot.
+    pub(crate) v: [u32; 4],
+    /// Packed neighbours: `n[k] = (u << 2) | m` when `u` is across facet `k` and the same facet
+    /// is facet `m` of `u`.
+    pub(crate) n: [u32; 4],
+}
+
 /// Mutable tetrahedral mesh with ghost tetrahedra (see the module documentation).
 #[derive(Debug, Clone)]
 pub(crate) struct Mesh3 {
     /// All points; vertex ids are indices into this.
     pub(crate) pts: Vec<[f64; 3]>,
-    /// Vertex quadruples, positively oriented; `[DEAD; 4]` for free slots.
-    pub(crate) tv: Vec<[u32; 4]>,
-    /// Packed neighbours: `tn[t][k] = (u << 2) | m` when `u` is across facet `k` of `t` and the
-    /// same facet is facet `m` of `u`.
-    pub(crate) tn: Vec<[u32; 4]>,
+    /// The tetrahedron slots.
+    pub(crate) tets: Vec<Tet>,
     /// For each point, one live tetrahedron incident to it, or `NONE` if it is not a vertex.
     /// Maintained only while `track_vertices` is set (bulk builds rebuild it at the end).
     pub(crate) vt: Vec<u32>,
@@ -187,19 +196,18 @@ impl Mesh3 {
     /// A mesh of one positively oriented tetrahedron `a, b, c, d` of `pts` and its four ghosts.
     pub(crate) fn new(pts: Vec<[f64; 3]>, a: u32, b: u32, c: u32, d: u32) -> Self {
         debug_assert!(
-            orient3d(
+            orient3d_sign(
                 &pts[a as usize],
                 &pts[b as usize],
                 &pts[c as usize],
                 &pts[d as usize]
-            ) > 0.0
+            ) > 0
         );
         let n = pts.len();
         let cap = 7 * n + 16;
         let mut m = Mesh3 {
             pts,
-            tv: Vec::with_capacity(cap),
-            tn: Vec::with_capacity(cap),
+            tets: Vec::with_capacity(cap),
             vt: vec![NONE; n],
             track_vertices: true,
             free: Vec::new(),
@@ -229,13 +237,13 @@ impl Mesh3 {
                 if s == u {
                     continue;
                 }
-                let sv = m.tv[s as usize];
-                let uv = m.tv[u as usize];
+                let sv = m.tets[s as usize].v;
+                let uv = m.tets[u as usize].v;
                 let shared = sv.iter().filter(|x| uv.contains(x)).count();
                 if shared == 3 {
                     let ks = (0..4).find(|&k| !uv.contains(&sv[k])).unwrap_or(0);
                     let ku = (0..4).find(|&k| !sv.contains(&uv[k])).unwrap_or(0);
-                    m.tn[s as usize][ks] = (u << 2) | ku as u32;
+                    m.tets[s as usize].n[ks] = (u << 2) | ku as u32;
                 }
             }
         }
@@ -253,21 +261,20 @@ impl Mesh3 {
             self.ghosts += 1;
         }
         if let Some(t) = self.free.pop() {
-            self.tv[t as usize] = v;
+            self.tets[t as usize].v = v;
             t
         } else {
-            self.tv.push(v);
-            self.tn.push([NONE; 4]);
-            (self.tv.len() - 1) as u32
+            self.tets.push(Tet { v, n: [NONE; 4] });
+            (self.tets.len() - 1) as u32
         }
     }
 
     #[inline]
     fn release(&mut self, t: u32) {
-        if self.tv[t as usize][3] == GHOST {
+        if self.tets[t as usize].v[3] == GHOST {
             self.ghosts -= 1;
         }
-        self.tv[t as usize] = [DEAD; 4];
+        self.tets[t as usize].v = [DEAD; 4];
         self.live -= 1;
         self.free.push(t);
     }
@@ -275,13 +282,13 @@ impl Mesh3 {
     /// Whether slot `t` exists and holds a live tetrahedron.
     #[inline]
     pub(crate) fn is_alive(&self, t: u32) -> bool {
-        (t as usize) < self.tv.len() && self.tv[t as usize][0] != DEAD
+        (t as usize) < self.tets.len() && self.tets[t as usize].v[0] != DEAD
     }
 
     /// Whether live tetrahedron `t` is a ghost.
     #[inline]
     pub(crate) fn is_ghost(&self, t: u32) -> bool {
-        self.tv[t as usize][3] == GHOST
+        self.tets[t as usize].v[3] == GHOST
     }
 
     /// Number of live finite tetrahedra.
@@ -296,7 +303,7 @@ impl Mesh3 {
 
     /// Number of slots (for sizing per-tetrahedron arrays).
     pub(crate) fn slots(&self) -> usize {
-        self.tv.len()
+        self.tets.len()
     }
 
     /// Stops maintaining the vertex → tetrahedron map (for bulk builds; see
@@ -308,8 +315,8 @@ impl Mesh3 {
     /// Recomputes the vertex → tetrahedron map, preferring finite tetrahedra.
     pub(crate) fn rebuild_vertex_map(&mut self) {
         self.vt.iter_mut().for_each(|x| *x = NONE);
-        for t in 0..self.tv.len() {
-            let v = self.tv[t];
+        for t in 0..self.tets.len() {
+            let v = self.tets[t].v;
             if v[0] == DEAD {
                 continue;
             }
@@ -334,7 +341,7 @@ impl Mesh3 {
         if self.is_alive(self.last) {
             return self.last;
         }
-        (0..self.tv.len() as u32)
+        (0..self.tets.len() as u32)
             .find(|&t| self.is_alive(t))
             .unwrap_or(0)
     }
@@ -344,11 +351,11 @@ impl Mesh3 {
     pub(crate) fn walk_with(&self, p: &[f64; 3], hint: u32, rng: &mut u32) -> Walk {
         let mut t = self.start(hint);
         if self.is_ghost(t) {
-            t = self.tn[t as usize][3] >> 2;
+            t = self.tets[t as usize].n[3] >> 2;
         }
         let mut came_from = NONE;
         loop {
-            let v = self.tv[t as usize];
+            let v = self.tets[t as usize].v;
             let q = [
                 &self.pts[v[0] as usize],
                 &self.pts[v[1] as usize],
@@ -359,13 +366,13 @@ impl Mesh3 {
             let mut moved = false;
             for i in 0..4 {
                 let k = (r + i) & 3;
-                let nb = self.tn[t as usize][k] >> 2;
+                let nb = self.tets[t as usize].n[k] >> 2;
                 if nb == came_from {
                     continue;
                 }
                 let mut s = q;
                 s[k] = p;
-                if orient3d(s[0], s[1], s[2], s[3]) < 0.0 {
+                if orient3d_sign(s[0], s[1], s[2], s[3]) < 0 {
                     if self.is_ghost(nb) {
                         return Walk::Outside(nb);
                     }
@@ -404,17 +411,17 @@ impl Mesh3 {
     /// is ever built.
     #[inline]
     pub(crate) fn in_conflict(&self, t: u32, p: &[f64; 3]) -> bool {
-        let v = self.tv[t as usize];
+        let v = self.tets[t as usize].v;
         let a = &self.pts[v[0] as usize];
         let b = &self.pts[v[1] as usize];
         let c = &self.pts[v[2] as usize];
         if v[3] == GHOST {
-            let o = orient3d(a, b, c, p);
-            if o != 0.0 {
-                return o > 0.0;
+            let o = orient3d_sign(a, b, c, p);
+            if o != 0 {
+                return o > 0;
             }
-            let inner = self.tn[t as usize][3] >> 2;
-            let w = self.tv[inner as usize];
+            let inner = self.tets[t as usize].n[3] >> 2;
+            let w = self.tets[inner as usize].v;
             insphere_sos(
                 &self.pts[w[0] as usize],
                 &self.pts[w[1] as usize],
@@ -428,8 +435,9 @@ impl Mesh3 {
     }
 
     fn next_generation(&mut self) -> (u32, u32) {
-        if self.mark.len() < self.tv.len() {
-            self.mark.resize(self.tv.len() + self.tv.len() / 2 + 16, 0);
+        if self.mark.len() < self.tets.len() {
+            self.mark
+                .resize(self.tets.len() + self.tets.len() / 2 + 16, 0);
         }
         self.generation = self.generation.wrapping_add(2);
         if self.generation < 2 {
@@ -449,7 +457,7 @@ impl Mesh3 {
         let p = self.pts[i as usize];
         let seed = match self.walk(&p, self.last) {
             Walk::Inside(t) => {
-                for &v in &self.tv[t as usize] {
+                for &v in &self.tets[t as usize].v {
                     if self.pts[v as usize] == p {
                         return Ok(Inserted::Duplicate(v));
                     }
@@ -474,7 +482,7 @@ impl Mesh3 {
         self.stack.push(seed);
         while let Some(t) = self.stack.pop() {
             self.cavity.push(t);
-            let tn = self.tn[t as usize];
+            let tn = self.tets[t as usize].n;
             for (k, &nbp) in tn.iter().enumerate() {
                 let nb = nbp >> 2;
                 let m = self.mark[nb as usize];
@@ -487,7 +495,7 @@ impl Mesh3 {
                     self.stack.push(nb);
                 } else {
                     self.mark[nb as usize] = g_out;
-                    let mut v = self.tv[t as usize];
+                    let mut v = self.tets[t as usize].v;
                     v[k] = i;
                     self.boundary.push(Boundary {
                         v,
@@ -499,7 +507,7 @@ impl Mesh3 {
         }
         let needed = self.boundary.len();
         let reusable = self.cavity.len() + self.free.len();
-        if needed > reusable && self.tv.len() + (needed - reusable) > MAX_SLOTS {
+        if needed > reusable && self.tets.len() + (needed - reusable) > MAX_SLOTS {
             return Err(Error::TooManySimplices { max: MAX_SLOTS });
         }
         for idx in 0..self.cavity.len() {
@@ -513,8 +521,8 @@ impl Mesh3 {
             let k = k as usize;
             let nt = self.alloc(v);
             self.created.push(nt);
-            self.tn[nt as usize][k] = outside;
-            self.tn[(outside >> 2) as usize][(outside & 3) as usize] = (nt << 2) | k as u32;
+            self.tets[nt as usize].n[k] = outside;
+            self.tets[(outside >> 2) as usize].n[(outside & 3) as usize] = (nt << 2) | k as u32;
             for j in 0..4 {
                 if j == k {
                     continue;
@@ -522,8 +530,8 @@ impl Mesh3 {
                 let (x, y) = OTHER_TWO[j][k];
                 let here = (nt << 2) | j as u32;
                 if let Some(there) = self.table.pair(edge_key(v[x], v[y]), here) {
-                    self.tn[nt as usize][j] = there;
-                    self.tn[(there >> 2) as usize][(there & 3) as usize] = here;
+                    self.tets[nt as usize].n[j] = there;
+                    self.tets[(there >> 2) as usize].n[(there & 3) as usize] = here;
                 }
             }
             if self.track_vertices {
@@ -536,6 +544,23 @@ impl Mesh3 {
         }
         self.last = self.created[0];
         Ok(())
+    }
+
+    /// Renames vertex `v` to `labels[v]` and replaces the points by `pts` (given in the new
+    /// labels). `labels` must be a permutation of the vertex ids.
+    pub(crate) fn relabel(&mut self, labels: &[u32], pts: Vec<[f64; 3]>) {
+        for v in self.tets.iter_mut().map(|t| &mut t.v) {
+            if v[0] == DEAD {
+                continue;
+            }
+            for x in v.iter_mut() {
+                if *x != GHOST {
+                    *x = labels[*x as usize];
+                }
+            }
+        }
+        self.pts = pts;
+        self.vt = vec![NONE; self.pts.len()];
     }
 
     /// Appends a point that is not yet a vertex, returning its id.
@@ -553,16 +578,16 @@ impl Mesh3 {
 
     /// Iterates over live finite tetrahedron ids.
     pub(crate) fn finite_tetrahedra(&self) -> impl Iterator<Item = u32> + '_ {
-        (0..self.tv.len() as u32).filter(move |&t| {
-            let v = self.tv[t as usize];
+        (0..self.tets.len() as u32).filter(move |&t| {
+            let v = self.tets[t as usize].v;
             v[0] != DEAD && v[3] != GHOST
         })
     }
 
     /// Iterates over live ghost tetrahedron ids.
     pub(crate) fn ghost_tetrahedra(&self) -> impl Iterator<Item = u32> + '_ {
-        (0..self.tv.len() as u32).filter(move |&t| {
-            let v = self.tv[t as usize];
+        (0..self.tets.len() as u32).filter(move |&t| {
+            let v = self.tets[t as usize].v;
             v[0] != DEAD && v[3] == GHOST
         })
     }

@@ -96,29 +96,50 @@ pub enum Location3 {
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn delaunay_3d(points: &[[f64; 3]]) -> Result<Triangulation3, Error> {
-    let (mesh, representative) = build_mesh(points)?;
-    Ok(Triangulation3::from_mesh(&mesh, &representative))
+    let built = build_mesh(points)?;
+    Ok(Triangulation3::from_mesh(
+        &built.mesh,
+        Some(&built.order),
+        points.to_vec(),
+        &built.representative,
+    ))
 }
 
-/// Builds the mutable mesh of `points`, returning it with the input → representative map. The
-/// mesh's vertex → tetrahedron map is not maintained during the build; the caller rebuilds it
-/// if needed.
-pub(crate) fn build_mesh(points: &[[f64; 3]]) -> Result<(Mesh3, Vec<u32>), Error> {
+/// A mesh built from a point set, with vertex ids = positions in the insertion order.
+pub(crate) struct Built {
+    /// The mesh; its points are the input permuted into insertion order.
+    pub(crate) mesh: Mesh3,
+    /// `order[j]` is the input index of the mesh's vertex `j`.
+    pub(crate) order: Vec<u32>,
+    /// For each input index, the input index of the point standing for it.
+    pub(crate) representative: Vec<u32>,
+}
+
+/// Builds the mutable mesh of `points`. The mesh works on the points permuted into insertion
+/// order (so that the points of nearby tetrahedra are near in memory, which matters more than
+/// anything else for speed); [`Built::order`] maps back. The vertex → tetrahedron map is not
+/// maintained during the build.
+pub(crate) fn build_mesh(points: &[[f64; 3]]) -> Result<Built, Error> {
     crate::check_points(points)?;
     let order = insertion_order_3d(points);
-    let [a, b, c, d] = initial_tetrahedron(points, &order)?;
+    let sorted: Vec<[f64; 3]> = order.iter().map(|&i| points[i as usize]).collect();
+    let [a, b, c, d] = initial_tetrahedron(points, &sorted)?;
     let mut representative: Vec<u32> = (0..points.len() as u32).collect();
-    let mut mesh = Mesh3::new(points.to_vec(), a, b, c, d);
+    let mut mesh = Mesh3::new(sorted, a, b, c, d);
     mesh.set_track_vertices(false);
-    for &i in &order {
+    for i in 0..order.len() as u32 {
         if i == a || i == b || i == c || i == d {
             continue;
         }
         if let Inserted::Duplicate(v) = mesh.insert(i)? {
-            representative[i as usize] = v;
+            representative[order[i as usize] as usize] = order[v as usize];
         }
     }
-    Ok((mesh, representative))
+    Ok(Built {
+        mesh,
+        order,
+        representative,
+    })
 }
 
 /// Number of distinct points (by value; `-0.0` equals `0.0`).
@@ -140,9 +161,9 @@ pub(crate) fn collinear(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3]) -> bool {
         .all(|&(u, v)| orient2d(&proj(a, u, v), &proj(b, u, v), &proj(c, u, v)) == 0.0)
 }
 
-/// First positively oriented proper tetrahedron in insertion order, or the error saying why there
-/// is none.
-fn initial_tetrahedron(points: &[[f64; 3]], order: &[u32]) -> Result<[u32; 4], Error> {
+/// First positively oriented proper tetrahedron of `sorted` (the points in insertion order), as
+/// positions in it, or the error saying why there is none.
+fn initial_tetrahedron(points: &[[f64; 3]], sorted: &[[f64; 3]]) -> Result<[u32; 4], Error> {
     let too_few = || {
         let distinct = distinct_count(points);
         Error::TooFewPoints {
@@ -163,23 +184,22 @@ fn initial_tetrahedron(points: &[[f64; 3]], order: &[u32]) -> Result<[u32; 4], E
             }
         }
     };
-    let Some(&a) = order.first() else {
+    let Some(pa) = sorted.first() else {
         return Err(too_few());
     };
-    let pa = &points[a as usize];
-    let Some(&b) = order.iter().find(|&&i| points[i as usize] != *pa) else {
+    let a = 0u32;
+    let Some(b) = sorted.iter().position(|p| p != pa) else {
         return Err(too_few());
     };
-    let pb = &points[b as usize];
-    let Some(&c) = order
-        .iter()
-        .find(|&&i| !collinear(pa, pb, &points[i as usize]))
-    else {
+    let pb = &sorted[b];
+    let Some(c) = sorted.iter().position(|p| !collinear(pa, pb, p)) else {
         return Err(degenerate("line"));
     };
-    let pc = &points[c as usize];
-    for &d in order {
-        let o = orient3d(pa, pb, pc, &points[d as usize]);
+    let pc = &sorted[c];
+    let (b, c) = (b as u32, c as u32);
+    for (d, pd) in sorted.iter().enumerate() {
+        let d = d as u32;
+        let o = orient3d(pa, pb, pc, pd);
         if o > 0.0 {
             return Ok([a, b, c, d]);
         }
@@ -192,20 +212,31 @@ fn initial_tetrahedron(points: &[[f64; 3]], order: &[u32]) -> Result<[u32; 4], E
 
 impl Triangulation3 {
     /// Compacts a mesh: finite tetrahedra only, neighbours across the hull become
-    /// [`NO_NEIGHBOR`], ghosts become the hull facets.
-    pub(crate) fn from_mesh(mesh: &Mesh3, representative: &[u32]) -> Self {
+    /// [`NO_NEIGHBOR`], ghosts become the hull facets. Vertex `v` of the mesh becomes
+    /// `labels[v]` (or `v` without labels), and `points` and `representative` are given in the
+    /// new labels.
+    pub(crate) fn from_mesh(
+        mesh: &Mesh3,
+        labels: Option<&[u32]>,
+        points: Vec<[f64; 3]>,
+        representative: &[u32],
+    ) -> Self {
+        let relabel = |v: [u32; 4]| match labels {
+            Some(l) => v.map(|x| if x == GHOST { GHOST } else { l[x as usize] }),
+            None => v,
+        };
         let slots = mesh.slots();
         let mut compact = vec![NO_NEIGHBOR; slots];
         let mut tetrahedra = Vec::with_capacity(mesh.finite_count());
         for t in mesh.finite_tetrahedra() {
             compact[t as usize] = tetrahedra.len() as u32;
-            tetrahedra.push(mesh.tv[t as usize]);
+            tetrahedra.push(relabel(mesh.tets[t as usize].v));
         }
         let neighbors: Vec<[u32; 4]> = mesh
             .finite_tetrahedra()
-            .map(|t| mesh.tn[t as usize].map(|u| compact[(u >> 2) as usize]))
+            .map(|t| mesh.tets[t as usize].n.map(|u| compact[(u >> 2) as usize]))
             .collect();
-        let n = mesh.pts.len();
+        let n = points.len();
         let mut vertex_tetrahedron = vec![NO_NEIGHBOR; n];
         for (i, tet) in tetrahedra.iter().enumerate() {
             for &v in tet {
@@ -226,12 +257,11 @@ impl Triangulation3 {
         }
         let mut hull = Vec::with_capacity(mesh.ghost_count());
         for g in mesh.ghost_tetrahedra() {
-            let v = mesh.tv[g as usize];
-            debug_assert_eq!(v[3], GHOST);
+            let v = relabel(mesh.tets[g as usize].v);
             hull.push(canonical_triangle([v[0], v[1], v[2]]));
         }
         Triangulation3 {
-            points: mesh.pts.clone(),
+            points,
             representative: rep,
             tetrahedra,
             neighbors,

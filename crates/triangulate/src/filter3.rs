@@ -1,0 +1,189 @@
+//! Semi-static floating-point filters for the 3D predicates on the hot path of insertion.
+//!
+//! [`crate::predicates`] is exact for every input, but Shewchuk's adaptive predicates compute a
+//! *permanent* beside every determinant to bound the rounding error. These filters bound it
+//! instead from the largest coordinate difference per axis (as CGAL's static filters do, Meyer
+//! and Pion, "FPG: a code generator for fast and certified geometric predicates", 2008), which
+//! costs a few comparisons. When the floating-point value is too close to zero to be sure of its
+//! sign they fall back to the exact predicates, so their answers are always exact.
+//!
+//! # Error bounds
+//!
+//! With `u = 2^-53` and inputs `x` exact, a `+ − ×` expression evaluated in floating point in
+//! which every path from an input to the result passes through at most `k` roundings satisfies
+//! `|fl(E) − E| ≤ γ_k · Ê`, `γ_k = k u / (1 − k u)`, where `Ê` is the same expression with every
+//! input replaced by its absolute value and every `−` by `+` (Higham, *Accuracy and Stability of
+//! Numerical Algorithms*, §3.1). Our inputs are the coordinate differences against one point,
+//! themselves rounded once (a relative error `u` on each of the `d` factors of a degree-`d`
+//! monomial, adding `γ_d`).
+//!
+//! * orient3d: degree 3, 5 roundings after the differences, `Ê ≤ 6 Mx My Mz`, so the error is at
+//!   most `γ_8 · 6 Mx My Mz < 64 u Mx My Mz`.
+//! * insphere: degree 5, 8 roundings after the differences, `Ê ≤ 4 (Mx² + My² + Mz²) · 6 Mx My
+//!   Mz`, so the error is at most `γ_13 · 24 (…) < 400 u Mx My Mz (Mx² + My² + Mz²)`.
+//!
+//! `M*` are the largest absolute differences per axis. The margins (64 against 48, 400 against
+//! 312) cover the rounding of the bound itself. Coordinates allowed by
+//! [`crate::predicates::check_coordinate`] keep every product here far from underflow and
+//! overflow, which the analysis needs.
+
+use crate::predicates;
+
+const U: f64 = 1.0 / 9_007_199_254_740_992.0; // 2^-53
+const ORIENT_BOUND: f64 = 64.0 * U;
+const INSPHERE_BOUND: f64 = 400.0 * U;
+
+/// Exact sign of [`predicates::orient3d`] (positive when `det[b-a, c-a, d-a] > 0`).
+#[inline(always)]
+pub(crate) fn orient3d_sign(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3]) -> i8 {
+    let (bx, by, bz) = (b[0] - a[0], b[1] - a[1], b[2] - a[2]);
+    let (cx, cy, cz) = (c[0] - a[0], c[1] - a[1], c[2] - a[2]);
+    let (dx, dy, dz) = (d[0] - a[0], d[1] - a[1], d[2] - a[2]);
+    let det = bx * (cy * dz - cz * dy) - by * (cx * dz - cz * dx) + bz * (cx * dy - cy * dx);
+    let mx = bx.abs().max(cx.abs()).max(dx.abs());
+    let my = by.abs().max(cy.abs()).max(dy.abs());
+    let mz = bz.abs().max(cz.abs()).max(dz.abs());
+    let eps = ORIENT_BOUND * mx * my * mz;
+    if det > eps {
+        1
+    } else if det < -eps {
+        -1
+    } else {
+        predicates::sign(predicates::orient3d(a, b, c, d))
+    }
+}
+
+/// Exact sign of [`predicates::insphere`] (positive when `e` is inside the sphere through the
+/// positively oriented `a, b, c, d`), or `0` on the sphere.
+#[inline(always)]
+pub(crate) fn insphere_sign(
+    a: &[f64; 3],
+    b: &[f64; 3],
+    c: &[f64; 3],
+    d: &[f64; 3],
+    e: &[f64; 3],
+) -> i8 {
+    let (ax, ay, az) = (a[0] - e[0], a[1] - e[1], a[2] - e[2]);
+    let (bx, by, bz) = (b[0] - e[0], b[1] - e[1], b[2] - e[2]);
+    let (cx, cy, cz) = (c[0] - e[0], c[1] - e[1], c[2] - e[2]);
+    let (dx, dy, dz) = (d[0] - e[0], d[1] - e[1], d[2] - e[2]);
+    // 2×2 minors in (x, y).
+    let ab = ax * by - bx * ay;
+    let ac = ax * cy - cx * ay;
+    let ad = ax * dy - dx * ay;
+    let bc = bx * cy - cx * by;
+    let bd = bx * dy - dx * by;
+    let cd = cx * dy - dx * cy;
+    // 3×3 determinants of three rows [x, y, z], expanded along z.
+    let m_a = bz * cd - cz * bd + dz * bc; // det(b, c, d)
+    let m_b = az * cd - cz * ad + dz * ac; // det(a, c, d)
+    let m_c = az * bd - bz * ad + dz * ab; // det(a, b, d)
+    let m_d = az * bc - bz * ac + cz * ab; // det(a, b, c)
+    let wa = ax * ax + ay * ay + az * az;
+    let wb = bx * bx + by * by + bz * bz;
+    let wc = cx * cx + cy * cy + cz * cz;
+    let wd = dx * dx + dy * dy + dz * dz;
+    // Minus the 4×4 determinant of rows [x, y, z, w] (finer's orientation is Shewchuk's negated).
+    let det = (wa * m_a - wb * m_b) + (wc * m_c - wd * m_d);
+    let mx = ax.abs().max(bx.abs()).max(cx.abs()).max(dx.abs());
+    let my = ay.abs().max(by.abs()).max(cy.abs()).max(dy.abs());
+    let mz = az.abs().max(bz.abs()).max(cz.abs()).max(dz.abs());
+    let eps = INSPHERE_BOUND * mx * my * mz * (mx * mx + my * my + mz * mz);
+    if det > eps {
+        1
+    } else if det < -eps {
+        -1
+    } else {
+        predicates::sign(predicates::insphere(a, b, c, d, e))
+    }
+}
+
+/// [`predicates::insphere_sos`] with the filter in front: never `0` for a proper tetrahedron.
+#[inline(always)]
+pub(crate) fn insphere_sos(
+    a: &[f64; 3],
+    b: &[f64; 3],
+    c: &[f64; 3],
+    d: &[f64; 3],
+    e: &[f64; 3],
+) -> i8 {
+    let s = insphere_sign(a, b, c, d, e);
+    if s != 0 {
+        return s;
+    }
+    predicates::insphere_tie_break(&[a, b, c, d, e])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::exact::{exact_insphere, exact_orient3d};
+    use crate::order::SplitMix64;
+
+    fn unit(rng: &mut SplitMix64) -> f64 {
+        (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn nudge(x: f64, k: i64) -> f64 {
+        let mut y = x;
+        for _ in 0..k.unsigned_abs() {
+            y = if k > 0 { y.next_up() } else { y.next_down() };
+        }
+        y
+    }
+
+    #[test]
+    fn filters_match_exact_on_random_and_near_degenerate_inputs() {
+        let mut rng = SplitMix64::new(11);
+        for round in 0..20_000 {
+            let scale = [1.0, 1e-30, 1e30, 3.0e7][round % 4];
+            let offset = [0.0, 1.0, -1e5, 0.5][(round / 4) % 4];
+            let mut p: [[f64; 3]; 5] = std::array::from_fn(|_| {
+                [unit(&mut rng), unit(&mut rng), unit(&mut rng)].map(|x| x * scale + offset)
+            });
+            if round % 3 == 0 {
+                // Put d (and e) on the plane / sphere of the others, up to rounding, then nudge.
+                for k in 0..3 {
+                    p[3][k] = p[0][k] + (p[1][k] - p[0][k]) + (p[2][k] - p[0][k]);
+                }
+                p[4] = p[(round / 3) % 4];
+                for k in 0..3 {
+                    let j = (rng.next_u64() % 5) as i64 - 2;
+                    p[4][k] = nudge(p[4][k], j);
+                }
+            }
+            if round % 5 == 0 {
+                // Exactly cospherical: cube corners scaled.
+                let s = scale;
+                p = [
+                    [0.0, 0.0, 0.0],
+                    [s, 0.0, 0.0],
+                    [0.0, s, 0.0],
+                    [0.0, 0.0, s],
+                    [s, s, s],
+                ];
+                for q in &mut p {
+                    for x in q.iter_mut() {
+                        *x += offset;
+                    }
+                }
+            }
+            let [a, b, c, d, e] = &p;
+            assert_eq!(
+                orient3d_sign(a, b, c, d),
+                exact_orient3d(a, b, c, d),
+                "{p:?}"
+            );
+            assert_eq!(
+                insphere_sign(a, b, c, d, e),
+                exact_insphere(a, b, c, d, e),
+                "{p:?}"
+            );
+            assert_eq!(
+                insphere_sign(b, a, c, d, e),
+                exact_insphere(b, a, c, d, e),
+                "{p:?}"
+            );
+        }
+    }
+}
