@@ -181,6 +181,25 @@ pub(crate) struct Mesh3 {
     pub(crate) created: Vec<u32>,
 }
 
+/// Whether `p` is in conflict with the ghost on hull facet `(a, b, c)` (counter-clockwise seen
+/// from outside), whose finite tetrahedron on the inner side is `inner` (positively oriented):
+/// `p` strictly beyond the facet, or coplanar with it and inside its perturbed circumcircle.
+/// See [`Mesh3::in_conflict`].
+#[inline]
+pub(crate) fn ghost_conflict(
+    a: &[f64; 3],
+    b: &[f64; 3],
+    c: &[f64; 3],
+    inner: [&[f64; 3]; 4],
+    p: &[f64; 3],
+) -> bool {
+    let o = orient3d_sign(a, b, c, p);
+    if o != 0 {
+        return o > 0;
+    }
+    insphere_sos(inner[0], inner[1], inner[2], inner[3], p) > 0
+}
+
 /// Xorshift32 step.
 #[inline(always)]
 pub(crate) fn xorshift(state: &mut u32) -> u32 {
@@ -416,19 +435,9 @@ impl Mesh3 {
         let b = &self.pts[v[1] as usize];
         let c = &self.pts[v[2] as usize];
         if v[3] == GHOST {
-            let o = orient3d_sign(a, b, c, p);
-            if o != 0 {
-                return o > 0;
-            }
             let inner = self.tets[t as usize].n[3] >> 2;
-            let w = self.tets[inner as usize].v;
-            insphere_sos(
-                &self.pts[w[0] as usize],
-                &self.pts[w[1] as usize],
-                &self.pts[w[2] as usize],
-                &self.pts[w[3] as usize],
-                p,
-            ) > 0
+            let w = self.tets[inner as usize].v.map(|x| &self.pts[x as usize]);
+            ghost_conflict(a, b, c, w, p)
         } else {
             insphere_sos(a, b, c, &self.pts[v[3] as usize], p) > 0
         }
@@ -590,5 +599,177 @@ impl Mesh3 {
             let v = self.tets[t as usize].v;
             v[0] != DEAD && v[3] == GHOST
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::exact::{exact_insphere, exact_insphere_lifted, exact_orient3d};
+
+    /// Sets of exactly cocircular points in several planes (axis-aligned and tilted).
+    fn circles() -> Vec<Vec<[f64; 3]>> {
+        let flat: Vec<[f64; 2]> = vec![
+            [5.0, 0.0],
+            [3.0, 4.0],
+            [0.0, 5.0],
+            [-3.0, 4.0],
+            [-5.0, 0.0],
+            [-4.0, -3.0],
+            [0.0, -5.0],
+            [4.0, -3.0],
+        ];
+        let mut sets = vec![
+            flat.iter().map(|p| [p[0], p[1], 2.0]).collect::<Vec<_>>(),
+            flat.iter().map(|p| [-1.0, p[0], p[1]]).collect(),
+            flat.iter().map(|p| [p[1], 7.0, p[0]]).collect(),
+        ];
+        // The plane x = y: points (s, s, t) with 2s² + t² = 9.
+        sets.push(
+            [
+                [2.0, 2.0, 1.0],
+                [2.0, 2.0, -1.0],
+                [-2.0, -2.0, 1.0],
+                [-2.0, -2.0, -1.0],
+                [0.0, 0.0, 3.0],
+                [0.0, 0.0, -3.0],
+            ]
+            .to_vec(),
+        );
+        // The plane x + y + z = 0 cut with the sphere |p|² = 14: permutations of (1, 2, -3).
+        let mut tilted = Vec::new();
+        for perm in [
+            [0, 1, 2],
+            [0, 2, 1],
+            [1, 0, 2],
+            [1, 2, 0],
+            [2, 0, 1],
+            [2, 1, 0],
+        ] {
+            for s in [1.0, -1.0] {
+                let v = [1.0 * s, 2.0 * s, -3.0 * s];
+                tilted.push([v[perm[0]], v[perm[1]], v[perm[2]]]);
+            }
+        }
+        sets.push(tilted);
+        sets
+    }
+
+    #[test]
+    fn ghost_rule_matches_the_far_point_limit_of_the_lifting() {
+        let mut checked = 0;
+        let mut ties = 0;
+        for set in circles() {
+            let n = set.len();
+            let centroid: [f64; 3] =
+                std::array::from_fn(|k| set.iter().map(|p| p[k]).sum::<f64>() / n as f64);
+            for i in 0..n {
+                for j in 0..n {
+                    for k in 0..n {
+                        // Each triangle once per orientation (smallest index first).
+                        if i >= j || i >= k || j == k {
+                            continue;
+                        }
+                        let (a, b, c) = (&set[i], &set[j], &set[k]);
+                        // Normal of (a, b, c); keep the triples whose outside is +normal.
+                        let u: [f64; 3] = std::array::from_fn(|m| b[m] - a[m]);
+                        let v: [f64; 3] = std::array::from_fn(|m| c[m] - a[m]);
+                        let nrm = [
+                            u[1] * v[2] - u[2] * v[1],
+                            u[2] * v[0] - u[0] * v[2],
+                            u[0] * v[1] - u[1] * v[0],
+                        ];
+                        let far = std::array::from_fn(|m| centroid[m] + nrm[m] * 1048576.0);
+                        let near_in = std::array::from_fn(|m| centroid[m] - nrm[m]);
+                        assert_eq!(exact_orient3d(a, b, c, &far), 1);
+                        assert_eq!(exact_orient3d(a, b, c, &near_in), -1);
+                        // The inner tetrahedron (b, a, c, d) is positive.
+                        let inner = [b, a, c, &near_in];
+                        // Two cocircular queries per triangle (enough to meet every rank order
+                        // over all triangles), and four that are not ties.
+                        let mut queries: Vec<[f64; 3]> =
+                            vec![set[(k + 1) % n], set[(k + 3 + i) % n]];
+                        queries.push(centroid);
+                        queries.push(std::array::from_fn(|m| {
+                            centroid[m] + 3.0 * (a[m] - centroid[m])
+                        }));
+                        queries.push(std::array::from_fn(|m| centroid[m] + nrm[m]));
+                        queries.push(near_in);
+                        for p in &queries {
+                            if p == a || p == b || p == c {
+                                continue;
+                            }
+                            let main = exact_insphere(a, b, c, &far, p);
+                            let expected = if main != 0 {
+                                main
+                            } else {
+                                exact_insphere_lifted(&[a, b, c, &far, p])
+                            };
+                            assert_ne!(expected, 0);
+                            assert_eq!(
+                                ghost_conflict(a, b, c, inner, p),
+                                expected > 0,
+                                "{a:?} {b:?} {c:?} query {p:?}"
+                            );
+                            checked += 1;
+                            if set.contains(p) {
+                                ties += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        assert!(checked > 1500 && ties > 500, "{checked} {ties}");
+    }
+
+    #[test]
+    fn in_plane_tie_break_is_the_2d_rule_seen_from_outside() {
+        // The derivation in docs/triangulate.md: for cocircular coplanar a, b, c, p the sign is
+        // that of the first non-zero coefficient, in decreasing lexicographic order of the
+        // points, of  +o(b,c,p) for a, −o(a,c,p) for b, +o(a,b,p) for c, −o(a,b,c) for p,
+        // where o is the orientation in the plane seen from outside. Check it against the rule
+        // the mesh uses.
+        use crate::predicates::lex_cmp;
+        for set in circles() {
+            let n = set.len();
+            let centroid: [f64; 3] =
+                std::array::from_fn(|k| set.iter().map(|p| p[k]).sum::<f64>() / n as f64);
+            for i in 0..n {
+                for j in 0..n {
+                    for k in 0..n {
+                        for l in 0..n {
+                            let ids = [i, j, k, l];
+                            if (0..4).any(|x| (0..x).any(|y| ids[x] == ids[y])) {
+                                continue;
+                            }
+                            let pts = ids.map(|x| &set[x]);
+                            let u: [f64; 3] = std::array::from_fn(|m| pts[1][m] - pts[0][m]);
+                            let v: [f64; 3] = std::array::from_fn(|m| pts[2][m] - pts[0][m]);
+                            let nrm = [
+                                u[1] * v[2] - u[2] * v[1],
+                                u[2] * v[0] - u[0] * v[2],
+                                u[0] * v[1] - u[1] * v[0],
+                            ];
+                            let out: [f64; 3] = std::array::from_fn(|m| centroid[m] + nrm[m]);
+                            let inn: [f64; 3] = std::array::from_fn(|m| centroid[m] - nrm[m]);
+                            let o = |x: &[f64; 3], y: &[f64; 3], z: &[f64; 3]| {
+                                exact_orient3d(x, y, z, &out)
+                            };
+                            let [a, b, c, p] = pts;
+                            let coef = [o(b, c, p), -o(a, c, p), o(a, b, p), -o(a, b, c)];
+                            let mut order = [0usize, 1, 2, 3];
+                            order.sort_by(|&x, &y| lex_cmp(pts[y], pts[x]));
+                            let rule = order.iter().map(|&x| coef[x]).find(|&s| s != 0);
+                            let inner = [b, a, c, &inn];
+                            assert_eq!(
+                                rule.map(|s| s > 0),
+                                Some(ghost_conflict(a, b, c, inner, p))
+                            );
+                        }
+                    }
+                }
+            }
+        }
     }
 }

@@ -1,0 +1,234 @@
+//! Property tests of `delaunay_3d` on random and degenerate inputs, checked with the library's
+//! validator and independently by brute force in exact arithmetic. `PROPTEST_CASES` scales the
+//! number of cases.
+
+mod dt3_support;
+
+use dt3_support::{all_coplanar, check_exact_delaunay, distinct, tetra_set};
+use finer_triangulate::exact::exact_orient3d;
+use finer_triangulate::{DelaunayMesh3, Error, Insertion3, Location3, delaunay_3d};
+use proptest::prelude::*;
+
+fn cases(default: u32) -> ProptestConfig {
+    let n = std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default);
+    ProptestConfig::with_cases(n)
+}
+
+/// Small integer points: duplicates, collinear, coplanar and cospherical subsets galore.
+fn lattice(max_len: usize) -> impl Strategy<Value = Vec<[f64; 3]>> {
+    prop::collection::vec((-2i32..=2, -2i32..=2, -2i32..=2), 1..max_len).prop_map(|v| {
+        v.into_iter()
+            .map(|(x, y, z)| [x as f64, y as f64, z as f64])
+            .collect()
+    })
+}
+
+/// Points in general position.
+fn floats(max_len: usize) -> impl Strategy<Value = Vec<[f64; 3]>> {
+    prop::collection::vec((0.0f64..1.0, 0.0f64..1.0, 0.0f64..1.0), 4..max_len)
+        .prop_map(|v| v.into_iter().map(|(x, y, z)| [x, y, z]).collect())
+}
+
+/// Points on the surface of the cube [0, 4]³ (many on hull facets and edges) and a few inside.
+fn cube_surface(max_len: usize) -> impl Strategy<Value = Vec<[f64; 3]>> {
+    prop::collection::vec((0u8..6, 0i32..=4, 0i32..=4, any::<bool>()), 4..max_len).prop_map(|v| {
+        let mut pts: Vec<[f64; 3]> = vec![
+            [0.0, 0.0, 0.0],
+            [4.0, 4.0, 4.0],
+            [4.0, 0.0, 0.0],
+            [0.0, 4.0, 0.0],
+            [0.0, 0.0, 4.0],
+        ];
+        for (face, s, t, inside) in v {
+            let (s, t) = (s as f64, t as f64);
+            let p = match face {
+                0 => [0.0, s, t],
+                1 => [4.0, s, t],
+                2 => [s, 0.0, t],
+                3 => [s, 4.0, t],
+                4 => [s, t, 0.0],
+                _ => [s, t, 4.0],
+            };
+            pts.push(if inside {
+                [
+                    p[0].clamp(1.0, 3.0),
+                    p[1].clamp(1.0, 3.0),
+                    p[2].clamp(1.0, 3.0),
+                ]
+            } else {
+                p
+            });
+        }
+        pts
+    })
+}
+
+/// Integer points on the sphere |p|² = 9 or 25, with repeats: everything cospherical.
+fn sphere_points(max_len: usize) -> impl Strategy<Value = Vec<[f64; 3]>> {
+    let mut on_sphere = Vec::new();
+    for r2 in [9, 25] {
+        for x in -5i32..=5 {
+            for y in -5i32..=5 {
+                for z in -5i32..=5 {
+                    if x * x + y * y + z * z == r2 {
+                        on_sphere.push([x as f64, y as f64, z as f64]);
+                    }
+                }
+            }
+        }
+    }
+    prop::collection::vec(prop::sample::select(on_sphere), 4..max_len)
+}
+
+/// Checks everything about the result for `points`, including order independence.
+fn check(points: &[[f64; 3]], shuffle_seed: u64) -> Result<(), TestCaseError> {
+    match delaunay_3d(points) {
+        Ok(t) => {
+            t.validate()
+                .map_err(|e| TestCaseError::fail(e.to_string()))?;
+            check_exact_delaunay(&t);
+            for (i, p) in points.iter().enumerate() {
+                let r = t.representative(i as u32) as usize;
+                prop_assert_eq!(&points[r], p);
+            }
+            prop_assert_eq!(t.duplicates().count(), points.len() - distinct(points));
+            // Same tetrahedra for the same point set in another order.
+            let mut shuffled = points.to_vec();
+            let mut rng = dt3_support::Rng(shuffle_seed);
+            for i in (1..shuffled.len()).rev() {
+                let j = rng.below(i as u64 + 1) as usize;
+                shuffled.swap(i, j);
+            }
+            let t2 = delaunay_3d(&shuffled).map_err(|e| TestCaseError::fail(e.to_string()))?;
+            prop_assert_eq!(tetra_set(&t), tetra_set(&t2));
+            // And the same when inserted one at a time into a DelaunayMesh3.
+            let n0 = shuffled.len().min(6);
+            if let Ok(mut m) = DelaunayMesh3::new(&shuffled[..n0]) {
+                for p in &shuffled[n0..] {
+                    m.insert(*p)
+                        .map_err(|e| TestCaseError::fail(e.to_string()))?;
+                }
+                let t3 = m.to_triangulation();
+                t3.validate()
+                    .map_err(|e| TestCaseError::fail(e.to_string()))?;
+                prop_assert_eq!(tetra_set(&t), tetra_set(&t3));
+            }
+        }
+        Err(Error::TooFewPoints {
+            distinct: d,
+            dim: 3,
+            needed: 4,
+        }) => {
+            prop_assert_eq!(d, distinct(points));
+            prop_assert!(d < 4);
+        }
+        Err(Error::Degenerate {
+            distinct: d,
+            dim: 3,
+            what,
+        }) => {
+            prop_assert!(d >= 4);
+            prop_assert!(what == "plane" || what == "line");
+            prop_assert!(all_coplanar(points));
+        }
+        Err(e) => return Err(TestCaseError::fail(format!("unexpected error {e}"))),
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(cases(48))]
+
+    #[test]
+    fn lattice_points(points in lattice(26), seed in any::<u64>()) {
+        check(&points, seed)?;
+    }
+
+    #[test]
+    fn general_position(points in floats(30), seed in any::<u64>()) {
+        check(&points, seed)?;
+    }
+
+    #[test]
+    fn points_on_hull_facets_and_edges(points in cube_surface(30), seed in any::<u64>()) {
+        check(&points, seed)?;
+    }
+
+    #[test]
+    fn cospherical_points(points in sphere_points(30), seed in any::<u64>()) {
+        check(&points, seed)?;
+    }
+
+    #[test]
+    fn location_is_correct(points in floats(40), queries in prop::collection::vec((-0.5f64..1.5, -0.5f64..1.5, -0.5f64..1.5), 1..20), hint in any::<u32>()) {
+        let t = delaunay_3d(&points).unwrap();
+        let pts = t.points();
+        let mut queries: Vec<[f64; 3]> = queries.into_iter().map(|(x, y, z)| [x, y, z]).collect();
+        // Vertices, edge midpoints (exact halves are not always on the edge, but vertices are).
+        queries.extend(points.iter().take(3).copied());
+        for q in queries {
+            let orient = |tet: u32, k: usize| {
+                let mut s = t.tetrahedra()[tet as usize].map(|v| pts[v as usize]);
+                s[k] = q;
+                exact_orient3d(&s[0], &s[1], &s[2], &s[3])
+            };
+            match t.locate(q, hint) {
+                Location3::Tetrahedron(tet) => prop_assert!((0..4).all(|k| orient(tet, k) == 1)),
+                Location3::Facet { tetrahedron, facet } => {
+                    prop_assert!((0..4).all(|k| orient(tetrahedron, k) == i8::from(k != facet as usize)));
+                }
+                Location3::Edge { tetrahedron, edge } => {
+                    prop_assert!((0..4).all(|k| orient(tetrahedron, k) == i8::from(edge.contains(&(k as u8)))));
+                }
+                Location3::Vertex { vertex, tetrahedron } => {
+                    prop_assert_eq!(pts[vertex as usize], q);
+                    prop_assert!(t.tetrahedra()[tetrahedron as usize].contains(&vertex));
+                }
+                Location3::Outside { tetrahedron, facet } => {
+                    prop_assert_eq!(t.neighbors()[tetrahedron as usize][facet as usize], finer_triangulate::NO_NEIGHBOR);
+                    prop_assert_eq!(orient(tetrahedron, facet as usize), -1);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn incremental_mesh_reports_what_it_did(points in lattice(20), extra in lattice(20)) {
+        let Ok(mut m) = DelaunayMesh3::new(&points) else { return Ok(()) };
+        for p in extra {
+            let before = m.points().len();
+            match m.insert(p).unwrap() {
+                Insertion3::Vertex(v) => {
+                    prop_assert_eq!(v as usize, before);
+                    prop_assert_eq!(m.points()[v as usize], p);
+                    let created: Vec<u32> = m.created().collect();
+                    prop_assert!(!created.is_empty());
+                    for &c in &created {
+                        prop_assert!(m.tetrahedron(c).unwrap().contains(&v));
+                    }
+                    let vt = m.vertex_tetrahedron(v).unwrap();
+                    prop_assert!(m.tetrahedron(vt).unwrap().contains(&v));
+                }
+                Insertion3::Duplicate(v) => {
+                    prop_assert_eq!(m.points().len(), before);
+                    prop_assert_eq!(m.points()[v as usize], p);
+                    prop_assert_eq!(m.created().count(), 0);
+                }
+            }
+            // Neighbours are symmetric in mesh ids.
+            for (t, _) in m.tetrahedra() {
+                for nb in m.neighbors(t).unwrap() {
+                    if nb != finer_triangulate::NO_NEIGHBOR {
+                        prop_assert!(m.neighbors(nb).unwrap().contains(&t));
+                    }
+                }
+            }
+            prop_assert_eq!(m.tetrahedra().count(), m.tetrahedron_count());
+        }
+        m.validate().map_err(|e| TestCaseError::fail(e.to_string()))?;
+        prop_assert_eq!(m.hull_facet_count(), m.to_triangulation().hull().len());
+    }
+}
