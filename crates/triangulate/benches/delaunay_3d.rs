@@ -29,7 +29,8 @@ fn bench(c: &mut Criterion) {
         group.measurement_time(Duration::from_secs(secs));
         group.bench_with_input(BenchmarkId::from_parameter(name), &points, |b, p| {
             b.iter(|| {
-                let t = finer_triangulate::delaunay_3d(black_box(p)).unwrap_or_else(|e| panic!("{e}"));
+                let t =
+                    finer_triangulate::delaunay_3d(black_box(p)).unwrap_or_else(|e| panic!("{e}"));
                 black_box(t.tetrahedra().len())
             });
         });

@@ -13,7 +13,10 @@ mod dt3_cases;
 fn main() {
     let mut args = std::env::args().skip(1);
     let kind = args.next().unwrap_or_else(|| "uniform".into());
-    let n: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(1_000_000);
+    let n: usize = args
+        .next()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1_000_000);
     let Some(points) = dt3_cases::case(&kind, n) else {
         eprintln!("usage: dt3_build uniform|grid N");
         std::process::exit(2);

@@ -41,6 +41,11 @@ const DEAD: u32 = u32::MAX - 1;
 /// of facet index into a `u32`.
 pub(crate) const MAX_SLOTS: usize = 1 << 30;
 
+/// Cavity-search mark: in conflict.
+const IN: u8 = 1;
+/// Cavity-search mark: tested, not in conflict.
+const OUT: u8 = 2;
+
 /// Facet `k` of a positive tetrahedron, as vertex positions ordered counter-clockwise seen from
 /// outside the tetrahedron.
 pub(crate) const FACET_OUT: [[usize; 3]; 4] = [[1, 2, 3], [0, 3, 2], [0, 1, 3], [0, 2, 1]];
@@ -88,9 +93,8 @@ struct Boundary {
 /// partner, reset in O(1) per insertion by a stamp.
 #[derive(Debug, Clone, Default)]
 struct EdgeTable {
-    keys: Vec<u64>,
-    vals: Vec<u32>,
-    stamps: Vec<u32>,
+    /// `(key, value, stamp)`; an entry is live when its stamp is the current one.
+    slots: Vec<(u64, u32, u32)>,
     stamp: u32,
     bits: u32,
 }
@@ -99,16 +103,14 @@ impl EdgeTable {
     /// Prepares for up to `n` entries.
     fn reset(&mut self, n: usize) {
         let want = (2 * n).next_power_of_two().max(64);
-        if self.keys.len() < want {
-            self.keys = vec![0; want];
-            self.vals = vec![0; want];
-            self.stamps = vec![0; want];
+        if self.slots.len() < want {
+            self.slots = vec![(0, 0, 0); want];
             self.stamp = 0;
             self.bits = want.trailing_zeros();
         }
         self.stamp = self.stamp.wrapping_add(1);
         if self.stamp == 0 {
-            self.stamps.iter_mut().for_each(|s| *s = 0);
+            self.slots.iter_mut().for_each(|s| s.2 = 0);
             self.stamp = 1;
         }
     }
@@ -116,19 +118,18 @@ impl EdgeTable {
     /// Returns the value stored under `key` if there is one, else stores `val` under it.
     #[inline]
     fn pair(&mut self, key: u64, val: u32) -> Option<u32> {
-        let mask = self.keys.len() - 1;
+        let mask = self.slots.len() - 1;
         let mut i = (key.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> (64 - self.bits)) as usize;
         loop {
-            if self.stamps[i] != self.stamp {
-                self.stamps[i] = self.stamp;
-                self.keys[i] = key;
-                self.vals[i] = val;
+            let slot = &mut self.slots[i & mask];
+            if slot.2 != self.stamp {
+                *slot = (key, val, self.stamp);
                 return None;
             }
-            if self.keys[i] == key {
-                return Some(self.vals[i]);
+            if slot.0 == key {
+                return Some(slot.1);
             }
-            i = (i + 1) & mask;
+            i += 1;
         }
     }
 }
@@ -171,8 +172,9 @@ pub(crate) struct Mesh3 {
     last: u32,
     rng: u32,
     // Scratch, kept to avoid allocation per insertion.
-    mark: Vec<u32>,
-    generation: u32,
+    /// Per slot: 0, or [`IN`] / [`OUT`] during a cavity search (reset after it). One byte per
+    /// slot keeps the array small enough to stay in cache.
+    mark: Vec<u8>,
     stack: Vec<u32>,
     cavity: Vec<u32>,
     boundary: Vec<Boundary>,
@@ -235,7 +237,6 @@ impl Mesh3 {
             last: 0,
             rng: 0x9e37_79b9,
             mark: Vec::new(),
-            generation: 0,
             stack: Vec::new(),
             cavity: Vec::new(),
             boundary: Vec::new(),
@@ -443,17 +444,21 @@ impl Mesh3 {
         }
     }
 
-    fn next_generation(&mut self) -> (u32, u32) {
+    fn prepare_marks(&mut self) {
         if self.mark.len() < self.tets.len() {
             self.mark
                 .resize(self.tets.len() + self.tets.len() / 2 + 16, 0);
         }
-        self.generation = self.generation.wrapping_add(2);
-        if self.generation < 2 {
-            self.mark.iter_mut().for_each(|m| *m = 0);
-            self.generation = 2;
+    }
+
+    /// Clears the marks set by the last cavity search.
+    fn clear_marks(&mut self) {
+        for &t in &self.cavity {
+            self.mark[t as usize] = 0;
         }
-        (self.generation, self.generation + 1)
+        for b in &self.boundary {
+            self.mark[(b.outside >> 2) as usize] = 0;
+        }
     }
 
     /// Inserts point `i` (an index into `pts`) by Bowyer–Watson.
@@ -483,11 +488,11 @@ impl Mesh3 {
     /// tetrahedron `seed`.
     pub(crate) fn insert_from_seed(&mut self, i: u32, seed: u32) -> Result<(), Error> {
         let p = self.pts[i as usize];
-        let (g_in, g_out) = self.next_generation();
+        self.prepare_marks();
         self.cavity.clear();
         self.boundary.clear();
         self.stack.clear();
-        self.mark[seed as usize] = g_in;
+        self.mark[seed as usize] = IN;
         self.stack.push(seed);
         while let Some(t) = self.stack.pop() {
             self.cavity.push(t);
@@ -495,15 +500,15 @@ impl Mesh3 {
             for (k, &nbp) in tn.iter().enumerate() {
                 let nb = nbp >> 2;
                 let m = self.mark[nb as usize];
-                if m == g_in {
+                if m == IN {
                     continue;
                 }
-                let conflict = m != g_out && self.in_conflict(nb, &p);
+                let conflict = m != OUT && self.in_conflict(nb, &p);
                 if conflict {
-                    self.mark[nb as usize] = g_in;
+                    self.mark[nb as usize] = IN;
                     self.stack.push(nb);
                 } else {
-                    self.mark[nb as usize] = g_out;
+                    self.mark[nb as usize] = OUT;
                     let mut v = self.tets[t as usize].v;
                     v[k] = i;
                     self.boundary.push(Boundary {
@@ -514,6 +519,7 @@ impl Mesh3 {
                 }
             }
         }
+        self.clear_marks();
         let needed = self.boundary.len();
         let reusable = self.cavity.len() + self.free.len();
         if needed > reusable && self.tets.len() + (needed - reusable) > MAX_SLOTS {
