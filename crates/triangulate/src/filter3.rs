@@ -30,6 +30,24 @@
 use crate::predicates;
 
 const U: f64 = 1.0 / 9_007_199_254_740_992.0; // 2^-53
+
+/// `max` for finite numbers (one instruction, unlike [`f64::max`] with its NaN rules).
+#[inline(always)]
+fn max(a: f64, b: f64) -> f64 {
+    if a > b { a } else { b }
+}
+
+/// Largest absolute value of four finite numbers.
+#[inline(always)]
+fn max_abs4(a: f64, b: f64, c: f64, d: f64) -> f64 {
+    max(max(a.abs(), b.abs()), max(c.abs(), d.abs()))
+}
+
+/// Largest absolute value of three finite numbers.
+#[inline(always)]
+fn max_abs3(a: f64, b: f64, c: f64) -> f64 {
+    max(max(a.abs(), b.abs()), c.abs())
+}
 const ORIENT_BOUND: f64 = 64.0 * U;
 const INSPHERE_BOUND: f64 = 400.0 * U;
 
@@ -40,9 +58,9 @@ pub(crate) fn orient3d_sign(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 
     let (cx, cy, cz) = (c[0] - a[0], c[1] - a[1], c[2] - a[2]);
     let (dx, dy, dz) = (d[0] - a[0], d[1] - a[1], d[2] - a[2]);
     let det = bx * (cy * dz - cz * dy) - by * (cx * dz - cz * dx) + bz * (cx * dy - cy * dx);
-    let mx = bx.abs().max(cx.abs()).max(dx.abs());
-    let my = by.abs().max(cy.abs()).max(dy.abs());
-    let mz = bz.abs().max(cz.abs()).max(dz.abs());
+    let mx = max_abs3(bx, cx, dx);
+    let my = max_abs3(by, cy, dy);
+    let mz = max_abs3(bz, cz, dz);
     let eps = ORIENT_BOUND * mx * my * mz;
     if det > eps {
         1
@@ -85,9 +103,9 @@ pub(crate) fn insphere_sign(
     let wd = dx * dx + dy * dy + dz * dz;
     // Minus the 4×4 determinant of rows [x, y, z, w] (finer's orientation is Shewchuk's negated).
     let det = (wa * m_a - wb * m_b) + (wc * m_c - wd * m_d);
-    let mx = ax.abs().max(bx.abs()).max(cx.abs()).max(dx.abs());
-    let my = ay.abs().max(by.abs()).max(cy.abs()).max(dy.abs());
-    let mz = az.abs().max(bz.abs()).max(cz.abs()).max(dz.abs());
+    let mx = max_abs4(ax, bx, cx, dx);
+    let my = max_abs4(ay, by, cy, dy);
+    let mz = max_abs4(az, bz, cz, dz);
     let eps = INSPHERE_BOUND * mx * my * mz * (mx * mx + my * my + mz * mz);
     if det > eps {
         1

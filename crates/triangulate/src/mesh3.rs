@@ -179,7 +179,8 @@ pub(crate) struct Mesh3 {
     cavity: Vec<u32>,
     boundary: Vec<Boundary>,
     table: EdgeTable,
-    /// Tetrahedra created by the last insertion.
+    /// Tetrahedra created by the last insertion (the first is the new point's last-touched
+    /// tetrahedron).
     pub(crate) created: Vec<u32>,
 }
 
@@ -444,23 +445,6 @@ impl Mesh3 {
         }
     }
 
-    fn prepare_marks(&mut self) {
-        if self.mark.len() < self.tets.len() {
-            self.mark
-                .resize(self.tets.len() + self.tets.len() / 2 + 16, 0);
-        }
-    }
-
-    /// Clears the marks set by the last cavity search.
-    fn clear_marks(&mut self) {
-        for &t in &self.cavity {
-            self.mark[t as usize] = 0;
-        }
-        for b in &self.boundary {
-            self.mark[(b.outside >> 2) as usize] = 0;
-        }
-    }
-
     /// Inserts point `i` (an index into `pts`) by Bowyer–Watson.
     ///
     /// # Errors
@@ -487,31 +471,72 @@ impl Mesh3 {
     /// Bowyer–Watson insertion of point `i`, not yet a vertex, whose conflict region contains
     /// tetrahedron `seed`.
     pub(crate) fn insert_from_seed(&mut self, i: u32, seed: u32) -> Result<(), Error> {
+        let mut marks = std::mem::take(&mut self.mark);
+        let mut stack = std::mem::take(&mut self.stack);
+        let mut cavity = std::mem::take(&mut self.cavity);
+        let mut boundary = std::mem::take(&mut self.boundary);
+        if marks.len() < self.tets.len() {
+            marks.resize(self.tets.len() + self.tets.len() / 2 + 16, 0);
+        }
+        self.search_cavity(
+            i,
+            seed,
+            marks.as_mut_slice(),
+            &mut stack,
+            &mut cavity,
+            &mut boundary,
+        );
+        for &t in &cavity {
+            marks[t as usize] = 0;
+        }
+        for b in &boundary {
+            marks[(b.outside >> 2) as usize] = 0;
+        }
+        let result = self.apply_cavity(&cavity, &boundary);
+        self.mark = marks;
+        self.stack = stack;
+        self.cavity = cavity;
+        self.boundary = boundary;
+        result
+    }
+
+    /// Finds the conflict region of point `i` grown from `seed` (which must be in conflict):
+    /// the tetrahedra to destroy in `cavity`, the facets around them in `boundary`. Reads the
+    /// mesh only; `marks` must be 0 for every slot and is left marked on the cavity and the
+    /// tetrahedra across its boundary.
+    fn search_cavity(
+        &self,
+        i: u32,
+        seed: u32,
+        marks: &mut [u8],
+        stack: &mut Vec<u32>,
+        cavity: &mut Vec<u32>,
+        boundary: &mut Vec<Boundary>,
+    ) {
         let p = self.pts[i as usize];
-        self.prepare_marks();
-        self.cavity.clear();
-        self.boundary.clear();
-        self.stack.clear();
-        self.mark[seed as usize] = IN;
-        self.stack.push(seed);
-        while let Some(t) = self.stack.pop() {
-            self.cavity.push(t);
-            let tn = self.tets[t as usize].n;
-            for (k, &nbp) in tn.iter().enumerate() {
+        cavity.clear();
+        boundary.clear();
+        stack.clear();
+        marks[seed as usize] = IN;
+        stack.push(seed);
+        while let Some(t) = stack.pop() {
+            cavity.push(t);
+            let tet = self.tets[t as usize];
+            for (k, &nbp) in tet.n.iter().enumerate() {
                 let nb = nbp >> 2;
-                let m = self.mark[nb as usize];
+                let m = marks[nb as usize];
                 if m == IN {
                     continue;
                 }
                 let conflict = m != OUT && self.in_conflict(nb, &p);
                 if conflict {
-                    self.mark[nb as usize] = IN;
-                    self.stack.push(nb);
+                    marks[nb as usize] = IN;
+                    stack.push(nb);
                 } else {
-                    self.mark[nb as usize] = OUT;
-                    let mut v = self.tets[t as usize].v;
+                    marks[nb as usize] = OUT;
+                    let mut v = tet.v;
                     v[k] = i;
-                    self.boundary.push(Boundary {
+                    boundary.push(Boundary {
                         v,
                         k: k as u8,
                         outside: nbp,
@@ -519,20 +544,27 @@ impl Mesh3 {
                 }
             }
         }
-        self.clear_marks();
-        let needed = self.boundary.len();
-        let reusable = self.cavity.len() + self.free.len();
+    }
+
+    /// Replaces the tetrahedra of `cavity` by the star of the new point on `boundary` (both from
+    /// [`Self::search_cavity`] on the current mesh).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::TooManySimplices`] if the mesh would outgrow [`MAX_SLOTS`]; the mesh is then
+    /// unchanged.
+    fn apply_cavity(&mut self, cavity: &[u32], boundary: &[Boundary]) -> Result<(), Error> {
+        let needed = boundary.len();
+        let reusable = cavity.len() + self.free.len();
         if needed > reusable && self.tets.len() + (needed - reusable) > MAX_SLOTS {
             return Err(Error::TooManySimplices { max: MAX_SLOTS });
         }
-        for idx in 0..self.cavity.len() {
-            let t = self.cavity[idx];
+        for &t in cavity {
             self.release(t);
         }
         self.table.reset(3 * needed / 2 + 8);
         self.created.clear();
-        for bi in 0..self.boundary.len() {
-            let Boundary { v, k, outside } = self.boundary[bi];
+        for &Boundary { v, k, outside } in boundary {
             let k = k as usize;
             let nt = self.alloc(v);
             self.created.push(nt);
