@@ -161,13 +161,12 @@ mod tests {
             });
             if round % 3 == 0 {
                 // Put d (and e) on the plane / sphere of the others, up to rounding, then nudge.
-                for k in 0..3 {
-                    p[3][k] = p[0][k] + (p[1][k] - p[0][k]) + (p[2][k] - p[0][k]);
-                }
+                let (a, b, c) = (p[0], p[1], p[2]);
+                p[3] = std::array::from_fn(|k| a[k] + (b[k] - a[k]) + (c[k] - a[k]));
                 p[4] = p[(round / 3) % 4];
-                for k in 0..3 {
+                for x in p[4].iter_mut() {
                     let j = (rng.next_u64() % 5) as i64 - 2;
-                    p[4][k] = nudge(p[4][k], j);
+                    *x = nudge(*x, j);
                 }
             }
             if round % 5 == 0 {

@@ -570,11 +570,11 @@ impl Mesh3 {
             self.created.push(nt);
             self.tets[nt as usize].n[k] = outside;
             self.tets[(outside >> 2) as usize].n[(outside & 3) as usize] = (nt << 2) | k as u32;
-            for j in 0..4 {
+            for (j, others) in OTHER_TWO.iter().enumerate() {
                 if j == k {
                     continue;
                 }
-                let (x, y) = OTHER_TWO[j][k];
+                let (x, y) = others[k];
                 let here = (nt << 2) | j as u32;
                 if let Some(there) = self.table.pair(edge_key(v[x], v[y]), here) {
                     self.tets[nt as usize].n[j] = there;

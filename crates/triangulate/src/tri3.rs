@@ -467,9 +467,9 @@ fn validate(tri: &Triangulation3) -> Result<(), ValidationError> {
                 "tetrahedron {t} {tet:?} is not positively oriented"
             ));
         }
-        for k in 0..4 {
+        for (k, facet) in FACET_OUT.iter().enumerate() {
             let nb = tri.neighbors[t][k];
-            let f = FACET_OUT[k].map(|j| tet[j]);
+            let f = facet.map(|j| tet[j]);
             if nb == NO_NEIGHBOR {
                 boundary_facets.push(canonical_triangle(f));
                 continue;
@@ -559,9 +559,9 @@ fn validate(tri: &Triangulation3) -> Result<(), ValidationError> {
             .collect();
         index.sort_unstable();
         for (t, tet) in tri.tetrahedra.iter().enumerate() {
-            for k in 0..4 {
+            for (k, facet) in FACET_OUT.iter().enumerate() {
                 if tri.neighbors[t][k] == NO_NEIGHBOR {
-                    let f = canonical_triangle(FACET_OUT[k].map(|j| tet[j]));
+                    let f = canonical_triangle(facet.map(|j| tet[j]));
                     if let Ok(pos) = index.binary_search_by(|probe| probe.0.cmp(&f)) {
                         owner[index[pos].1 as usize] = t as u32;
                     }
