@@ -67,8 +67,78 @@ pub(crate) fn orient3d_sign(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 
     } else if det < -eps {
         -1
     } else {
-        predicates::sign(predicates::orient3d(a, b, c, d))
+        orient3d_exact(a, b, c, d)
     }
+}
+
+/// Exact sign of orient3d: in `i128` when the coordinate differences are small dyadic numbers
+/// (integer grids and the like, where ties are common), else Shewchuk's adaptive predicate.
+#[inline(never)]
+fn orient3d_exact(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3]) -> i8 {
+    let diffs = [b, c, d].map(|p| [p[0] - a[0], p[1] - a[1], p[2] - a[2]]);
+    let exact = [b, c, d]
+        .iter()
+        .zip(&diffs)
+        .all(|(p, q)| (0..3).all(|k| diff_is_exact(p[k], a[k], q[k])));
+    if exact && let Some(v) = small_dyadic::<9, ORIENT_BITS>(diffs.as_flattened()) {
+        let [bx, by, bz, cx, cy, cz, dx, dy, dz] = v.map(i128::from);
+        let det = bx * (cy * dz - cz * dy) - by * (cx * dz - cz * dx) + bz * (cx * dy - cy * dx);
+        return det.signum() as i8;
+    }
+    predicates::sign(predicates::orient3d(a, b, c, d))
+}
+
+/// Largest span in bits of the scaled differences for the `i128` orient3d (degree 3).
+const ORIENT_BITS: i32 = 40;
+/// Largest span in bits of the scaled differences for the `i128` insphere (degree 5: products
+/// stay below 2^110 and sums of them below 2^117).
+const INSPHERE_BITS: i32 = 22;
+
+/// Whether `d = fl(a - b)` is exactly `a - b` (Knuth's two-difference error term is zero).
+#[inline(always)]
+fn diff_is_exact(a: f64, b: f64, d: f64) -> bool {
+    let bv = a - d;
+    let av = d + bv;
+    let br = bv - b;
+    let ar = a - av;
+    ar + br == 0.0
+}
+
+/// The numbers as integers `n_i` with `x_i = n_i 2^L` for one `L`, if all of them fit in
+/// `BITS` bits that way (subnormals are declined).
+#[inline]
+fn small_dyadic<const N: usize, const BITS: i32>(x: &[f64]) -> Option<[i64; N]> {
+    let mut parts = [(0i64, 0i32); N];
+    let mut low = i32::MAX;
+    let mut high = i32::MIN;
+    for (slot, &v) in parts.iter_mut().zip(x) {
+        if v == 0.0 {
+            continue;
+        }
+        let bits = v.to_bits();
+        let e = ((bits >> 52) & 0x7ff) as i32;
+        if e == 0 {
+            return None;
+        }
+        let m = (bits & 0x000f_ffff_ffff_ffff) | 0x0010_0000_0000_0000;
+        let tz = m.trailing_zeros() as i32;
+        let lo = e - 1075 + tz;
+        low = low.min(lo);
+        high = high.max(e - 1075 + 53);
+        let signed = if bits >> 63 == 0 {
+            (m >> tz) as i64
+        } else {
+            -((m >> tz) as i64)
+        };
+        *slot = (signed, lo);
+    }
+    if low == i32::MAX {
+        return Some([0; N]);
+    }
+    if high - low > BITS {
+        return None;
+    }
+    Some(parts.map(|(m, lo)| if m == 0 { 0 } else { m << (lo - low) }))
 }
 
 /// Exact sign of [`predicates::insphere`] (positive when `e` is inside the sphere through the
@@ -112,8 +182,38 @@ pub(crate) fn insphere_sign(
     } else if det < -eps {
         -1
     } else {
-        predicates::sign(predicates::insphere(a, b, c, d, e))
+        insphere_exact(a, b, c, d, e)
     }
+}
+
+/// Exact sign of insphere, as [`orient3d_exact`].
+#[inline(never)]
+fn insphere_exact(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3], e: &[f64; 3]) -> i8 {
+    let diffs = [a, b, c, d].map(|p| [p[0] - e[0], p[1] - e[1], p[2] - e[2]]);
+    let exact = [a, b, c, d]
+        .iter()
+        .zip(&diffs)
+        .all(|(p, q)| (0..3).all(|k| diff_is_exact(p[k], e[k], q[k])));
+    if exact && let Some(v) = small_dyadic::<12, INSPHERE_BITS>(diffs.as_flattened()) {
+        let [ax, ay, az, bx, by, bz, cx, cy, cz, dx, dy, dz] = v.map(i128::from);
+        let ab = ax * by - bx * ay;
+        let ac = ax * cy - cx * ay;
+        let ad = ax * dy - dx * ay;
+        let bc = bx * cy - cx * by;
+        let bd = bx * dy - dx * by;
+        let cd = cx * dy - dx * cy;
+        let m_a = bz * cd - cz * bd + dz * bc;
+        let m_b = az * cd - cz * ad + dz * ac;
+        let m_c = az * bd - bz * ad + dz * ab;
+        let m_d = az * bc - bz * ac + cz * ab;
+        let wa = ax * ax + ay * ay + az * az;
+        let wb = bx * bx + by * by + bz * bz;
+        let wc = cx * cx + cy * cy + cz * cz;
+        let wd = dx * dx + dy * dy + dz * dz;
+        let det = (wa * m_a - wb * m_b) + (wc * m_c - wd * m_d);
+        return det.signum() as i8;
+    }
+    predicates::sign(predicates::insphere(a, b, c, d, e))
 }
 
 /// [`predicates::insphere_sos`] with the filter in front: never `0` for a proper tetrahedron.
@@ -129,7 +229,31 @@ pub(crate) fn insphere_sos(
     if s != 0 {
         return s;
     }
-    predicates::insphere_tie_break(&[a, b, c, d, e])
+    insphere_tie_break(&[a, b, c, d, e])
+}
+
+/// [`predicates::insphere_tie_break`] with the filtered orientation: the sign of the first
+/// non-zero coefficient `(-1)^(i+1) orient3d(p without p_i)`, points taken in decreasing
+/// lexicographic order.
+#[inline(never)]
+fn insphere_tie_break(p: &[&[f64; 3]; 5]) -> i8 {
+    let mut order = [0usize, 1, 2, 3, 4];
+    order.sort_unstable_by(|&x, &y| predicates::lex_cmp(p[y], p[x]));
+    for i in order {
+        let mut others = [p[0]; 4];
+        let mut k = 0;
+        for (j, q) in p.iter().enumerate() {
+            if j != i {
+                others[k] = q;
+                k += 1;
+            }
+        }
+        let o = orient3d_sign(others[0], others[1], others[2], others[3]);
+        if o != 0 {
+            return if i % 2 == 1 { o } else { -o };
+        }
+    }
+    0
 }
 
 #[cfg(test)]
@@ -148,6 +272,57 @@ mod tests {
             y = if k > 0 { y.next_up() } else { y.next_down() };
         }
         y
+    }
+
+    #[test]
+    fn integer_paths_match_exact_on_lattice_points() {
+        // Small integer and dyadic coordinates: nearly every test is a tie or close to one, and
+        // goes through the i128 path. Offsets make some differences inexact or too wide.
+        let mut rng = SplitMix64::new(5);
+        let mut ties = 0;
+        for round in 0..40_000 {
+            let scale = [1.0, 0.125, 1024.0, 3.0][round % 4];
+            let offset = [0.0, 0.5, 1e9, 2f64.powi(60)][(round / 4) % 4];
+            let p: [[f64; 3]; 5] = std::array::from_fn(|_| {
+                std::array::from_fn(|_| (rng.next_u64() % 4) as f64 * scale + offset)
+            });
+            let [a, b, c, d, e] = &p;
+            assert_eq!(
+                orient3d_exact(a, b, c, d),
+                exact_orient3d(a, b, c, d),
+                "{p:?}"
+            );
+            let s = insphere_exact(a, b, c, d, e);
+            assert_eq!(s, exact_insphere(a, b, c, d, e), "{p:?}");
+            assert_eq!(
+                orient3d_sign(a, b, c, d),
+                exact_orient3d(a, b, c, d),
+                "{p:?}"
+            );
+            assert_eq!(insphere_sign(a, b, c, d, e), s, "{p:?}");
+            assert_eq!(
+                insphere_tie_break(&[a, b, c, d, e]),
+                predicates::insphere_tie_break(&[a, b, c, d, e])
+            );
+            ties += usize::from(s == 0);
+        }
+        assert!(ties > 5_000, "{ties}");
+    }
+
+    #[test]
+    fn small_dyadic_scales_exactly() {
+        // 2^-20 sets the scale, 5 < 2^3 the top: a span of 23 bits.
+        let y = [0.0, 0.75, -3.0, 2f64.powi(-20), 5.0];
+        let w = small_dyadic::<5, 23>(&y).unwrap();
+        for (xi, wi) in y.iter().zip(w) {
+            assert_eq!(wi as f64 * 2f64.powi(-20), *xi);
+        }
+        assert_eq!(small_dyadic::<5, 22>(&y), None);
+        // 1.5e-5 has a long mantissa.
+        assert_eq!(small_dyadic::<2, 40>(&[1.0, 1.5e-5]), None);
+        assert_eq!(small_dyadic::<2, 40>(&[0.0, -0.0]), Some([0, 0]));
+        assert!(!diff_is_exact(1.0, 1e-30, 1.0 - 1e-30));
+        assert!(diff_is_exact(3.0, 1.0, 2.0));
     }
 
     #[test]
