@@ -22,9 +22,14 @@ fn main() {
         std::process::exit(2);
     };
     let start = std::time::Instant::now();
+    let order = finer_triangulate::order::insertion_order_3d(&points);
+    let order_secs = start.elapsed().as_secs_f64();
+    drop(order);
+    let start = std::time::Instant::now();
     match finer_triangulate::delaunay_3d(&points) {
         Ok(t) => println!(
-            "{kind} {n}: {} points, {} tetrahedra, {:.3} s, checksum {:.6}",
+            "finer {kind} {n}: {} points, {} tetrahedra, {:.3} s (of which the insertion order \
+             alone takes {order_secs:.3} s), checksum {:.6}",
             points.len(),
             t.tetrahedra().len(),
             start.elapsed().as_secs_f64(),

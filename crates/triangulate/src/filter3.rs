@@ -67,20 +67,27 @@ pub(crate) fn orient3d_sign(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 
     } else if det < -eps {
         -1
     } else {
-        orient3d_exact(a, b, c, d)
+        orient3d_exact(a, b, c, d, det)
     }
 }
 
-/// Exact sign of orient3d: in `i128` when the coordinate differences are small dyadic numbers
-/// (integer grids and the like, where ties are common), else Shewchuk's adaptive predicate.
+/// Exact sign of orient3d, given its floating-point value `approx` computed as in
+/// [`orient3d_sign`]. When the coordinate differences are exact and small dyadic numbers
+/// (integer grids and the like, where ties are common), that value is exact if they span at most
+/// [`ORIENT_FLOAT_BITS`] bits (every intermediate is then an integer below 2^53 times one power of
+/// two), and `i128` arithmetic is exact up to [`ORIENT_BITS`]; otherwise Shewchuk's adaptive
+/// predicate decides.
 #[inline(never)]
-fn orient3d_exact(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3]) -> i8 {
+fn orient3d_exact(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3], approx: f64) -> i8 {
     let diffs = [b, c, d].map(|p| [p[0] - a[0], p[1] - a[1], p[2] - a[2]]);
     let exact = [b, c, d]
         .iter()
         .zip(&diffs)
         .all(|(p, q)| (0..3).all(|k| diff_is_exact(p[k], a[k], q[k])));
-    if exact && let Some(v) = small_dyadic::<9, ORIENT_BITS>(diffs.as_flattened()) {
+    if exact && let Some((v, span)) = small_dyadic::<9, ORIENT_BITS>(diffs.as_flattened()) {
+        if span <= ORIENT_FLOAT_BITS {
+            return predicates::sign(approx);
+        }
         let [bx, by, bz, cx, cy, cz, dx, dy, dz] = v.map(i128::from);
         let det = bx * (cy * dz - cz * dy) - by * (cx * dz - cz * dx) + bz * (cx * dy - cy * dx);
         return det.signum() as i8;
@@ -90,6 +97,10 @@ fn orient3d_exact(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3]) -> i8 
 
 /// Largest span in bits of the scaled differences for the `i128` orient3d (degree 3).
 const ORIENT_BITS: i32 = 40;
+/// Largest span for which the floating-point orient3d is exact: `3 · 16 + log2(6) < 53`.
+const ORIENT_FLOAT_BITS: i32 = 16;
+/// Largest span for which the floating-point insphere is exact: `5 · 9 + log2(72) < 53`.
+const INSPHERE_FLOAT_BITS: i32 = 9;
 /// Largest span in bits of the scaled differences for the `i128` insphere (degree 5: products
 /// stay below 2^110 and sums of them below 2^117).
 const INSPHERE_BITS: i32 = 22;
@@ -105,9 +116,9 @@ fn diff_is_exact(a: f64, b: f64, d: f64) -> bool {
 }
 
 /// The numbers as integers `n_i` with `x_i = n_i 2^L` for one `L`, if all of them fit in
-/// `BITS` bits that way (subnormals are declined).
+/// `BITS` bits that way (subnormals are declined), with the number of bits they span.
 #[inline]
-fn small_dyadic<const N: usize, const BITS: i32>(x: &[f64]) -> Option<[i64; N]> {
+fn small_dyadic<const N: usize, const BITS: i32>(x: &[f64]) -> Option<([i64; N], i32)> {
     let mut parts = [(0i64, 0i32); N];
     let mut low = i32::MAX;
     let mut high = i32::MIN;
@@ -133,12 +144,15 @@ fn small_dyadic<const N: usize, const BITS: i32>(x: &[f64]) -> Option<[i64; N]> 
         *slot = (signed, lo);
     }
     if low == i32::MAX {
-        return Some([0; N]);
+        return Some(([0; N], 0));
     }
     if high - low > BITS {
         return None;
     }
-    Some(parts.map(|(m, lo)| if m == 0 { 0 } else { m << (lo - low) }))
+    Some((
+        parts.map(|(m, lo)| if m == 0 { 0 } else { m << (lo - low) }),
+        high - low,
+    ))
 }
 
 /// Exact sign of [`predicates::insphere`] (positive when `e` is inside the sphere through the
@@ -182,19 +196,29 @@ pub(crate) fn insphere_sign(
     } else if det < -eps {
         -1
     } else {
-        insphere_exact(a, b, c, d, e)
+        insphere_exact(a, b, c, d, e, det)
     }
 }
 
-/// Exact sign of insphere, as [`orient3d_exact`].
+/// Exact sign of insphere, given its floating-point value, as [`orient3d_exact`].
 #[inline(never)]
-fn insphere_exact(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3], e: &[f64; 3]) -> i8 {
+fn insphere_exact(
+    a: &[f64; 3],
+    b: &[f64; 3],
+    c: &[f64; 3],
+    d: &[f64; 3],
+    e: &[f64; 3],
+    approx: f64,
+) -> i8 {
     let diffs = [a, b, c, d].map(|p| [p[0] - e[0], p[1] - e[1], p[2] - e[2]]);
     let exact = [a, b, c, d]
         .iter()
         .zip(&diffs)
         .all(|(p, q)| (0..3).all(|k| diff_is_exact(p[k], e[k], q[k])));
-    if exact && let Some(v) = small_dyadic::<12, INSPHERE_BITS>(diffs.as_flattened()) {
+    if exact && let Some((v, span)) = small_dyadic::<12, INSPHERE_BITS>(diffs.as_flattened()) {
+        if span <= INSPHERE_FLOAT_BITS {
+            return predicates::sign(approx);
+        }
         let [ax, ay, az, bx, by, bz, cx, cy, cz, dx, dy, dz] = v.map(i128::from);
         let ab = ax * by - bx * ay;
         let ac = ax * cy - cx * ay;
@@ -276,30 +300,33 @@ mod tests {
 
     #[test]
     fn integer_paths_match_exact_on_lattice_points() {
-        // Small integer and dyadic coordinates: nearly every test is a tie or close to one, and
-        // goes through the i128 path. Offsets make some differences inexact or too wide.
+        // Small integer and dyadic coordinates, where nearly every test is a tie or close to
+        // one. Spans of a few bits take the exact floating-point path, spans of 10 to 22 bits
+        // the i128 path, offsets that make differences inexact or wide the adaptive path.
         let mut rng = SplitMix64::new(5);
         let mut ties = 0;
         for round in 0..40_000 {
-            let scale = [1.0, 0.125, 1024.0, 3.0][round % 4];
-            let offset = [0.0, 0.5, 1e9, 2f64.powi(60)][(round / 4) % 4];
-            let p: [[f64; 3]; 5] = std::array::from_fn(|_| {
+            let scale = [1.0, 0.125, 1024.0, 3.0, 4099.0, 65537.0][round % 6];
+            let offset = [0.0, 0.5, 1e9, 2f64.powi(60)][(round / 6) % 4];
+            let mut p: [[f64; 3]; 5] = std::array::from_fn(|_| {
                 std::array::from_fn(|_| (rng.next_u64() % 4) as f64 * scale + offset)
             });
+            if round % 7 == 0 {
+                // Five corners of a cube: cospherical.
+                let corners = [[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 1]];
+                for (q, c) in p.iter_mut().zip(corners) {
+                    *q = c.map(|x| x as f64 * scale + offset);
+                }
+            }
             let [a, b, c, d, e] = &p;
-            assert_eq!(
-                orient3d_exact(a, b, c, d),
-                exact_orient3d(a, b, c, d),
-                "{p:?}"
-            );
-            let s = insphere_exact(a, b, c, d, e);
-            assert_eq!(s, exact_insphere(a, b, c, d, e), "{p:?}");
+            let s = exact_insphere(a, b, c, d, e);
             assert_eq!(
                 orient3d_sign(a, b, c, d),
                 exact_orient3d(a, b, c, d),
                 "{p:?}"
             );
             assert_eq!(insphere_sign(a, b, c, d, e), s, "{p:?}");
+            assert_eq!(insphere_sign(b, a, c, d, e), -s, "{p:?}");
             assert_eq!(
                 insphere_tie_break(&[a, b, c, d, e]),
                 predicates::insphere_tie_break(&[a, b, c, d, e])
@@ -313,14 +340,15 @@ mod tests {
     fn small_dyadic_scales_exactly() {
         // 2^-20 sets the scale, 5 < 2^3 the top: a span of 23 bits.
         let y = [0.0, 0.75, -3.0, 2f64.powi(-20), 5.0];
-        let w = small_dyadic::<5, 23>(&y).unwrap();
+        let (w, span) = small_dyadic::<5, 23>(&y).unwrap();
+        assert_eq!(span, 23);
         for (xi, wi) in y.iter().zip(w) {
             assert_eq!(wi as f64 * 2f64.powi(-20), *xi);
         }
         assert_eq!(small_dyadic::<5, 22>(&y), None);
         // 1.5e-5 has a long mantissa.
         assert_eq!(small_dyadic::<2, 40>(&[1.0, 1.5e-5]), None);
-        assert_eq!(small_dyadic::<2, 40>(&[0.0, -0.0]), Some([0, 0]));
+        assert_eq!(small_dyadic::<2, 40>(&[0.0, -0.0]), Some(([0, 0], 0)));
         assert!(!diff_is_exact(1.0, 1e-30, 1.0 - 1e-30));
         assert!(diff_is_exact(3.0, 1.0, 2.0));
     }
