@@ -3,6 +3,7 @@
 use num_bigint::BigInt;
 use num_traits::Zero;
 
+use crate::filter3::orient3d_sign;
 use crate::mesh3::{FACET_OUT, GHOST, Inserted, Mesh3};
 use crate::order::insertion_order_3d;
 use crate::predicates::{insphere_sos, orient2d, orient3d};
@@ -357,7 +358,7 @@ impl Triangulation3 {
                 }
                 let mut s = q;
                 s[k] = &p;
-                if orient3d(s[0], s[1], s[2], s[3]) < 0.0 {
+                if orient3d_sign(s[0], s[1], s[2], s[3]) < 0 {
                     if nb == NO_NEIGHBOR {
                         return Location3::Outside {
                             tetrahedron: t,
@@ -397,7 +398,7 @@ pub(crate) fn classify_inside(t: u32, v: [u32; 4], q: [&[f64; 3]; 4], p: &[f64; 
     for k in 0..4 {
         let mut s = q;
         s[k] = p;
-        if orient3d(s[0], s[1], s[2], s[3]) == 0.0 {
+        if orient3d_sign(s[0], s[1], s[2], s[3]) == 0 {
             zero[zeros] = k;
             zeros += 1;
         }
