@@ -34,13 +34,19 @@
 
 mod cdt;
 pub mod exact;
+mod filter3;
+mod incremental3;
 mod mesh2;
+mod mesh3;
 pub mod order;
 pub mod predicates;
 mod tri2;
+mod tri3;
 
 pub use cdt::{ConstrainedTriangulation2, Crossing, constrained_delaunay_2d};
+pub use incremental3::{DelaunayMesh3, Insertion3};
 pub use tri2::{Location2, NO_NEIGHBOR, Triangulation2, ValidationError, delaunay_2d};
+pub use tri3::{Location3, Triangulation3, delaunay_3d};
 
 /// Why a triangulation could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -104,6 +110,12 @@ pub enum Error {
     TangledConstraints {
         /// Index of the segment being inserted.
         index: usize,
+    },
+    /// The tetrahedralization would need more tetrahedron slots than 32-bit ids can address.
+    #[error("the tetrahedralization needs more than {max} tetrahedra, the supported maximum")]
+    TooManySimplices {
+        /// The maximum number of tetrahedra (ghosts included).
+        max: usize,
     },
     /// A constraint segment refers to a missing point or joins a point to itself.
     #[error("constraint {index} ({a}, {b}): {problem}")]
