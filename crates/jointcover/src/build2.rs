@@ -27,9 +27,12 @@ pub(crate) fn decompose_planar(
             points: estimate as usize,
         });
     }
+    let mut clock = crate::cover::PhaseClock::start();
     let samples = sample(plane, scene.walls, h);
+    clock.lap("sampling");
     let segments: Vec<[u32; 2]> = samples.segments.iter().map(|s| s.ends).collect();
     let cdt = constrained_delaunay_2d(&samples.points, &segments)?;
+    clock.lap("triangulation");
     if let Some(c) = cdt.crossings().first() {
         // Obstacles are validated not to overlap, so boundary pieces never cross.
         return Err(CoverError::Internal(format!(
@@ -75,9 +78,10 @@ pub(crate) fn decompose_planar(
             }
         }
     }
+    clock.lap("obstacle cells");
     let points: Vec<[f64; 3]> = tri.points().iter().map(|p| [p[0], p[1], 0.0]).collect();
-    let mut owners = samples.owners.clone();
-    owners.resize(points.len(), Vec::new());
+    let mut owners: Vec<&[ObstacleId]> = samples.owners.iter().map(|o| o.as_slice()).collect();
+    owners.resize(points.len(), &[]);
     let (owner_start, owner_ids) = CellMesh::pack_owners(&owners);
     let mesh = CellMesh {
         dim: 2,
@@ -103,6 +107,7 @@ pub(crate) fn decompose_planar(
         points: mesh.points.len(),
         simplices: mesh.cells.len(),
         refinement_rounds: 0,
+        phases: clock.phases,
     };
     let mut cover = assemble(mesh, obstacles, h, free, stats);
     cover.stats.seconds = started.elapsed().as_secs_f64();
@@ -174,7 +179,11 @@ pub(crate) fn triangle_left_of(tri: &Triangulation2, u: u32, w: u32) -> Option<u
             }
             // Counter-clockwise: across the edge (prev, u), opposite next(k); clockwise: across
             // (u, next), opposite prev(k).
-            let across = if direction == 0 { (k + 1) % 3 } else { (k + 2) % 3 };
+            let across = if direction == 0 {
+                (k + 1) % 3
+            } else {
+                (k + 2) % 3
+            };
             let nb = tri.neighbors()[t as usize][across];
             if nb == NONE || nb == start {
                 break;

@@ -26,8 +26,6 @@ pub struct Region {
     pub id: RegionId,
     /// finer's label: the adjacency set and an index among regions sharing it.
     pub label: RegionLabel,
-    /// The paper's label (see [`crate::label`]; not unique).
-    pub paper_label: BigInt,
     /// Area (2D) or volume (3D).
     pub measure: f64,
     /// Measure-weighted centroid.
@@ -48,6 +46,13 @@ impl Region {
     /// The obstacles it is adjacent to.
     pub fn obstacles(&self) -> &[ObstacleId] {
         &self.label.obstacles
+    }
+
+    /// The paper's label of this region in a scene of `obstacle_count` obstacles (see
+    /// [`crate::label`]; not unique). Computed on demand: for thousands of obstacles the
+    /// Gödel numbers have thousands of digits.
+    pub fn paper_label(&self, obstacle_count: usize) -> BigInt {
+        paper_label(&self.label.obstacles, obstacle_count, self.hole)
     }
 }
 
@@ -86,6 +91,29 @@ pub struct Stats {
     pub simplices: usize,
     /// Conforming refinement rounds (3D; 0 in 2D).
     pub refinement_rounds: usize,
+    /// Seconds spent in each phase, in order.
+    pub phases: Vec<(&'static str, f64)>,
+}
+
+/// Records phase durations.
+pub(crate) struct PhaseClock {
+    last: std::time::Instant,
+    pub(crate) phases: Vec<(&'static str, f64)>,
+}
+
+impl PhaseClock {
+    pub(crate) fn start() -> Self {
+        PhaseClock {
+            last: std::time::Instant::now(),
+            phases: Vec::new(),
+        }
+    }
+
+    pub(crate) fn lap(&mut self, name: &'static str) {
+        let now = std::time::Instant::now();
+        self.phases.push((name, (now - self.last).as_secs_f64()));
+        self.last = now;
+    }
 }
 
 /// The joint cover of a scene.
@@ -150,23 +178,32 @@ pub(crate) fn assemble(
     free_measure: f64,
     stats: Stats,
 ) -> JointCover {
+    let mut stats = stats;
+    let mut clock = PhaseClock::start();
     let mut table = SetTable::default();
     let set_of = cell_sets(&mesh, &mut table);
+    clock.lap("adjacency sets");
     let raw = flood_regions(&mesh, &set_of);
-    let (regions, region_of) = order_regions(&mesh, &table, raw, obstacles.len());
+    clock.lap("regions");
+    let (regions, region_of) = order_regions(&mesh, &table, raw);
+    clock.lap("labels");
     let (portals, face_portal) = find_portals(&mesh, &region_of);
+    clock.lap("portals");
     let mut regions = regions;
     for p in &portals {
         for r in p.regions {
             regions[r.0 as usize].portals.push(p.id);
         }
     }
-    mark_holes(&mut regions, obstacles.len());
+    mark_holes(&mut regions);
     let complex = RegionComplex::build(&mesh, &region_of, &face_portal, &portals, regions.len());
+    clock.lap("region complex");
     let obstacle_graph = ObstacleGraph::from_sets(
         obstacles.iter().map(|o| o.id).collect(),
         regions.iter().map(|r| r.label.obstacles.clone()),
     );
+    clock.lap("obstacle graph");
+    stats.phases.extend(clock.phases);
     JointCover {
         mesh,
         region_of,
@@ -193,7 +230,6 @@ fn order_regions(
     mesh: &CellMesh,
     table: &SetTable,
     raw: Vec<RawRegion>,
-    obstacle_count: usize,
 ) -> (Vec<Region>, Vec<u32>) {
     struct Summary {
         raw: RawRegion,
@@ -241,7 +277,6 @@ fn order_regions(
         let obstacles = table.sets[s.raw.set as usize].clone();
         regions.push(Region {
             id: RegionId(i as u32),
-            paper_label: paper_label(&obstacles, obstacle_count, None),
             label: RegionLabel {
                 obstacles,
                 index: *index,
@@ -260,15 +295,14 @@ fn order_regions(
 }
 
 /// A region adjacent to one obstacle and to no other region lies in a cavity of that obstacle:
-/// number such holes per obstacle and give them the paper's hole labels.
-fn mark_holes(regions: &mut [Region], obstacle_count: usize) {
+/// number such holes per obstacle (for the paper's hole labels).
+fn mark_holes(regions: &mut [Region]) {
     let mut per_obstacle: BTreeMap<ObstacleId, u32> = BTreeMap::new();
     for r in regions.iter_mut() {
         if r.label.obstacles.len() == 1 && r.portals.is_empty() {
             let k = per_obstacle.entry(r.label.obstacles[0]).or_insert(0);
             *k += 1;
             r.hole = Some(*k);
-            r.paper_label = paper_label(&r.label.obstacles, obstacle_count, Some(*k));
         }
     }
 }
@@ -277,8 +311,8 @@ fn mark_holes(regions: &mut [Region], obstacle_count: usize) {
 /// connected components (faces sharing a vertex in 2D, an edge in 3D).
 fn find_portals(mesh: &CellMesh, region_of: &[u32]) -> (Vec<Portal>, Vec<[u32; 4]>) {
     let arity = mesh.arity();
-    // (region a, region b) -> faces (cell on a's side, face index)
-    let mut groups: BTreeMap<(u32, u32), Vec<(u32, u8)>> = BTreeMap::new();
+    // ((region a, region b), (cell on a's side, face index)), grouped by sorting.
+    let mut all: Vec<((u32, u32), (u32, u8))> = Vec::new();
     for c in 0..mesh.cells.len() as u32 {
         let rc = region_of[c as usize];
         if rc == NONE {
@@ -293,18 +327,21 @@ fn find_portals(mesh: &CellMesh, region_of: &[u32]) -> (Vec<Portal>, Vec<[u32; 4
             if rn == NONE || rn == rc || rc > rn {
                 continue;
             }
-            groups.entry((rc, rn)).or_default().push((c, k as u8));
+            all.push(((rc, rn), (c, k as u8)));
         }
     }
+    all.sort_unstable();
     let mut portals: Vec<Portal> = Vec::new();
-    for ((a, b), faces) in groups {
+    for group in all.chunk_by(|x, y| x.0 == y.0) {
+        let (a, b) = group[0].0;
+        let faces: Vec<(u32, u8)> = group.iter().map(|x| x.1).collect();
         for component in face_components(mesh, &faces) {
             let mut width: f64 = 0.0;
             let mut weight = 0.0;
             let mut weighted = [0.0; 3];
             for &(c, k) in &component {
-                let f = mesh.face(c, k as usize);
-                let pts: Vec<[f64; 3]> = f.iter().map(|&v| mesh.points[v as usize]).collect();
+                let (f, n) = mesh.face_array(c, k as usize);
+                let pts: Vec<[f64; 3]> = f[..n].iter().map(|&v| mesh.points[v as usize]).collect();
                 for i in 0..pts.len() {
                     for j in i + 1..pts.len() {
                         width = width.max(distance(&pts[i], &pts[j]));
@@ -322,7 +359,11 @@ fn find_portals(mesh: &CellMesh, region_of: &[u32]) -> (Vec<Portal>, Vec<[u32; 4
             } else {
                 let (c, k) = component[0];
                 let f = mesh.face(c, k as usize);
-                mean(&f.iter().map(|&v| mesh.points[v as usize]).collect::<Vec<_>>())
+                mean(
+                    &f.iter()
+                        .map(|&v| mesh.points[v as usize])
+                        .collect::<Vec<_>>(),
+                )
             };
             portals.push(Portal {
                 id: PortalId(0),
@@ -333,7 +374,11 @@ fn find_portals(mesh: &CellMesh, region_of: &[u32]) -> (Vec<Portal>, Vec<[u32; 4
             });
         }
     }
-    portals.sort_by(|p, q| p.regions.cmp(&q.regions).then(lex(&p.centroid, &q.centroid)));
+    portals.sort_by(|p, q| {
+        p.regions
+            .cmp(&q.regions)
+            .then(lex(&p.centroid, &q.centroid))
+    });
     let mut face_portal = vec![[NONE; 4]; mesh.cells.len()];
     for (i, p) in portals.iter_mut().enumerate() {
         p.id = PortalId(i as u32);
@@ -362,7 +407,7 @@ fn face_components(mesh: &CellMesh, faces: &[(u32, u8)]) -> Vec<Vec<(u32, u8)>> 
     // Key: a vertex (2D) or an edge (3D) -> first face having it.
     let mut first: BTreeMap<(u32, u32), usize> = BTreeMap::new();
     for (i, &(c, k)) in faces.iter().enumerate() {
-        let f = mesh.face(c, k as usize);
+        let (f, _) = mesh.face_array(c, k as usize);
         let keys: Vec<(u32, u32)> = if mesh.dim == 2 {
             f.iter().map(|&v| (v, v)).collect()
         } else {

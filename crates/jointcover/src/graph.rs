@@ -197,13 +197,21 @@ impl ObstacleGraph {
             })
             .filter(|s| s.len() >= 2)
             .collect();
-        // Keep only maximal sets.
+        // Keep only maximal sets: a superset of `s` contains its first element, so only sets
+        // listed under that element need checking.
         let list: Vec<Vec<ObstacleId>> = all.iter().cloned().collect();
+        let mut by_member: std::collections::BTreeMap<ObstacleId, Vec<usize>> = Default::default();
+        for (i, s) in list.iter().enumerate() {
+            for &x in s {
+                by_member.entry(x).or_default().push(i);
+            }
+        }
         for s in &list {
-            if list
-                .iter()
-                .any(|t| t.len() > s.len() && s.iter().all(|x| t.binary_search(x).is_ok()))
-            {
+            let candidates = by_member.get(&s[0]).map(Vec::as_slice).unwrap_or(&[]);
+            if candidates.iter().any(|&j| {
+                let t = &list[j];
+                t.len() > s.len() && s.iter().all(|x| t.binary_search(x).is_ok())
+            }) {
                 all.remove(s);
             }
         }
@@ -229,7 +237,10 @@ impl ObstacleGraph {
 
     /// The triangles `(i, j, k)`, ascending.
     pub fn triangles(&self) -> Vec<[ObstacleId; 3]> {
-        self.faces(3).into_iter().map(|f| [f[0], f[1], f[2]]).collect()
+        self.faces(3)
+            .into_iter()
+            .map(|f| [f[0], f[1], f[2]])
+            .collect()
     }
 
     /// Whether obstacles `a` and `b` share a region.
@@ -331,11 +342,17 @@ mod tests {
             vec![[o(1), o(2)], [o(1), o(3)], [o(2), o(3)], [o(3), o(4)]]
         );
         assert_eq!(g.triangles(), vec![[o(1), o(2), o(3)]]);
-        assert_eq!(g.components(), vec![vec![o(1), o(2), o(3), o(4)], vec![o(5)]]);
+        assert_eq!(
+            g.components(),
+            vec![vec![o(1), o(2), o(3), o(4)], vec![o(5)]]
+        );
         // Removing obstacle 3 disconnects 4 from 1 and 2.
         let h = g.without(o(3));
         assert_eq!(h.edges(), vec![[o(1), o(2)]]);
-        assert_eq!(h.components(), vec![vec![o(1), o(2)], vec![o(4)], vec![o(5)]]);
+        assert_eq!(
+            h.components(),
+            vec![vec![o(1), o(2)], vec![o(4)], vec![o(5)]]
+        );
     }
 
     #[test]

@@ -44,7 +44,10 @@ fn nth_prime(n: usize) -> u64 {
     let mut candidate = 1u64;
     loop {
         candidate += 1;
-        if (2..candidate).take_while(|d| d * d <= candidate).all(|d| candidate % d != 0) {
+        if (2..candidate)
+            .take_while(|d| d * d <= candidate)
+            .all(|d| !candidate.is_multiple_of(d))
+        {
             if found == n {
                 return candidate;
             }
@@ -109,13 +112,25 @@ mod tests {
         assert_eq!(pair, triple);
         // Pairs also collide with singles once ids exceed N (walls numbered after obstacles, if
         // N counts only the file's obstacles): {1, 2} with N = 4 is 9, the single obstacle 9.
-        assert_eq!(paper_label(&[o(1), o(2)], 4, None), paper_label(&[o(9)], 4, None));
+        assert_eq!(
+            paper_label(&[o(1), o(2)], 4, None),
+            paper_label(&[o(9)], 4, None)
+        );
         // And hole labels collide in any scene: hole 3 of obstacle 2 and hole 2 of obstacle 3.
-        assert_eq!(paper_label(&[o(2)], 5, Some(3)), paper_label(&[o(3)], 5, Some(2)));
+        assert_eq!(
+            paper_label(&[o(2)], 5, Some(3)),
+            paper_label(&[o(3)], 5, Some(2))
+        );
         // finer's labels for the same three regions differ.
         let labels = [
-            RegionLabel { obstacles: vec![o(3), o(17)], index: 0 },
-            RegionLabel { obstacles: vec![o(1), o(2), o(3)], index: 0 },
+            RegionLabel {
+                obstacles: vec![o(3), o(17)],
+                index: 0,
+            },
+            RegionLabel {
+                obstacles: vec![o(1), o(2), o(3)],
+                index: 0,
+            },
         ];
         assert_ne!(labels[0], labels[1]);
     }

@@ -20,14 +20,16 @@
 //!   ([`RegionComplex`]) and the obstacle adjacency complex `G_A` ([`ObstacleGraph`]).
 #![deny(missing_docs)]
 
-pub mod bundled;
 mod build2;
+mod build3;
+pub mod bundled;
 mod cover;
 mod graph;
 pub mod label;
 pub mod mesh;
 mod regions;
 mod sample2;
+mod sample3;
 pub mod scene;
 
 pub use cover::{JointCover, ObstacleInfo, Portal, PortalId, Region, RegionId, Stats};
@@ -47,7 +49,9 @@ pub enum CoverError {
     #[error("resolution {0} is not a positive finite number")]
     BadResolution(f64),
     /// The resolution would need too many sample points.
-    #[error("resolution {resolution} needs about {points} sample points, more than finer allows; use a coarser --resolution")]
+    #[error(
+        "resolution {resolution} needs about {points} sample points, more than finer allows; use a coarser --resolution"
+    )]
     ResolutionTooFine {
         /// The resolution asked for.
         resolution: f64,
@@ -69,14 +73,17 @@ pub struct DecomposeOptions {
     pub resolution: Option<f64>,
 }
 
-/// The default sampling resolution of a scene: half its smallest gap or feature, kept between
-/// 1/2000 and 1/40 of its diameter.
+/// The default sampling resolution of a scene, from its smallest gap or feature `s` and its
+/// diameter `d`: `s` in 2D (obstacle edges are constrained, so the samples only shape the
+/// region boundaries, which are stable from this spacing down) and `s / 2` in 3D, kept between
+/// `d / 2000` and `d / 40`.
 pub fn default_resolution(scene: &Scene) -> f64 {
     let fs = scene.feature_sizes();
     let d = fs.diameter.max(f64::MIN_POSITIVE);
     let gap = fs.min_gap.unwrap_or(d);
     let size = gap.min(fs.min_feature).max(0.0);
-    (0.5 * size).clamp(d / 2000.0, d / 40.0)
+    let factor = if scene.dim() == 2 { 1.0 } else { 0.5 };
+    (factor * size).clamp(d / 2000.0, d / 40.0)
 }
 
 /// The joint cover of a scene.
@@ -103,8 +110,6 @@ pub fn decompose(scene: &Scene, options: &DecomposeOptions) -> Result<JointCover
     };
     match &scene.geometry {
         Geometry::Planar(plane) => build2::decompose_planar(scene, plane, h, started),
-        Geometry::Spatial(_) => Err(CoverError::Internal(
-            "3D decomposition is not available in this build".into(),
-        )),
+        Geometry::Spatial(space) => build3::decompose_spatial(scene, space, h, started),
     }
 }

@@ -62,12 +62,22 @@ impl CellMesh {
 
     /// The face of cell `c` opposite its vertex `k`, as vertex ids (2 or 3).
     pub fn face(&self, c: u32, k: usize) -> Vec<u32> {
-        self.vertices(c)
-            .iter()
-            .enumerate()
-            .filter(|&(j, _)| j != k)
-            .map(|(_, &v)| v)
-            .collect()
+        let (f, n) = self.face_array(c, k);
+        f[..n].to_vec()
+    }
+
+    /// The face of cell `c` opposite its vertex `k`: its vertices and their number (2 or 3).
+    #[inline]
+    pub fn face_array(&self, c: u32, k: usize) -> ([u32; 3], usize) {
+        let mut f = [NONE; 3];
+        let mut n = 0;
+        for (j, &v) in self.vertices(c).iter().enumerate() {
+            if j != k {
+                f[n] = v;
+                n += 1;
+            }
+        }
+        (f, n)
     }
 
     /// Whether cell `c` is free space.
@@ -109,23 +119,28 @@ impl CellMesh {
     /// The sorted union of the owners of cell `c`'s vertices: its adjacency set (the obstacles it
     /// is adjacent to, in the paper's Algorithm `algorithm:joint-cover`).
     pub fn adjacency_set(&self, c: u32) -> Vec<ObstacleId> {
-        let mut set: Vec<ObstacleId> = self
-            .vertices(c)
-            .iter()
-            .flat_map(|&v| self.owners(v).iter().copied())
-            .collect();
-        set.sort_unstable();
-        set.dedup();
+        let mut set = Vec::new();
+        self.adjacency_set_into(c, &mut set);
         set
     }
 
+    /// [`Self::adjacency_set`] into a reused buffer.
+    pub fn adjacency_set_into(&self, c: u32, set: &mut Vec<ObstacleId>) {
+        set.clear();
+        for &v in self.vertices(c) {
+            set.extend_from_slice(self.owners(v));
+        }
+        set.sort_unstable();
+        set.dedup();
+    }
+
     /// Builds the owner arrays from one list per point.
-    pub(crate) fn pack_owners(lists: &[Vec<ObstacleId>]) -> (Vec<u32>, Vec<ObstacleId>) {
+    pub(crate) fn pack_owners<L: AsRef<[ObstacleId]>>(lists: &[L]) -> (Vec<u32>, Vec<ObstacleId>) {
         let mut start = Vec::with_capacity(lists.len() + 1);
         let mut ids = Vec::new();
         start.push(0);
         for l in lists {
-            ids.extend_from_slice(l);
+            ids.extend_from_slice(l.as_ref());
             start.push(ids.len() as u32);
         }
         (start, ids)

@@ -34,27 +34,31 @@ pub(crate) struct RawRegion {
 #[derive(Debug, Clone, Default)]
 pub(crate) struct SetTable {
     pub(crate) sets: Vec<Vec<ObstacleId>>,
-    index: BTreeMap<Vec<ObstacleId>, u32>,
+    index: std::collections::HashMap<Vec<ObstacleId>, u32>,
 }
 
 impl SetTable {
-    pub(crate) fn intern(&mut self, set: Vec<ObstacleId>) -> u32 {
-        if let Some(&i) = self.index.get(&set) {
+    /// The id of `set` (sorted, deduplicated), adding it if new. Ids follow first appearance,
+    /// so they are deterministic; the hash map is only looked up, never iterated.
+    pub(crate) fn intern(&mut self, set: &[ObstacleId]) -> u32 {
+        if let Some(&i) = self.index.get(set) {
             return i;
         }
         let i = self.sets.len() as u32;
-        self.sets.push(set.clone());
-        self.index.insert(set, i);
+        self.sets.push(set.to_vec());
+        self.index.insert(set.to_vec(), i);
         i
     }
 }
 
 /// The adjacency set id of every free cell (`NONE` for obstacle cells).
 pub(crate) fn cell_sets(mesh: &CellMesh, table: &mut SetTable) -> Vec<u32> {
+    let mut buffer = Vec::new();
     (0..mesh.cells.len() as u32)
         .map(|c| {
             if mesh.is_free(c) {
-                table.intern(mesh.adjacency_set(c))
+                mesh.adjacency_set_into(c, &mut buffer);
+                table.intern(&buffer)
             } else {
                 NONE
             }
@@ -67,28 +71,19 @@ pub(crate) fn cell_sets(mesh: &CellMesh, table: &mut SetTable) -> Vec<u32> {
 /// contractible (see the module documentation).
 pub(crate) fn flood_regions(mesh: &CellMesh, set_of: &[u32]) -> Vec<RawRegion> {
     let n = mesh.cells.len();
-    let mut seen = vec![false; n];
+    // label[c]: the part cell c currently belongs to (NONE: obstacle or not yet reached).
+    let mut label = vec![NONE; n];
+    let mut next_label = 0u32;
     let mut out = Vec::new();
-    let mut queue = VecDeque::new();
     for start in 0..n as u32 {
-        if seen[start as usize] || set_of[start as usize] == NONE {
+        if label[start as usize] != NONE || set_of[start as usize] == NONE {
             continue;
         }
         let set = set_of[start as usize];
-        let mut cells = Vec::new();
-        seen[start as usize] = true;
-        queue.push_back(start);
-        while let Some(c) = queue.pop_front() {
-            cells.push(c);
-            for &nb in &mesh.neighbors[c as usize][..mesh.arity()] {
-                if nb != NONE && !seen[nb as usize] && set_of[nb as usize] == set {
-                    seen[nb as usize] = true;
-                    queue.push_back(nb);
-                }
-            }
-        }
-        cells.sort_unstable();
-        let chi = euler_characteristic(mesh, &cells);
+        let id = next_label;
+        next_label += 1;
+        let cells = grow(mesh, start, &mut label, id, |c| set_of[c as usize] == set);
+        let chi = euler_of(mesh, &label, id, &cells);
         if chi == 1 {
             out.push(RawRegion {
                 set,
@@ -97,138 +92,124 @@ pub(crate) fn flood_regions(mesh: &CellMesh, set_of: &[u32]) -> Vec<RawRegion> {
                 contractible: true,
             });
         } else {
-            out.extend(split_until_contractible(mesh, set, cells));
+            out.extend(split_until_contractible(
+                mesh,
+                set,
+                cells,
+                &mut label,
+                &mut next_label,
+            ));
         }
     }
     out
 }
 
-/// Euler characteristic of the open region made of `cells` (sorted).
-pub(crate) fn euler_characteristic(mesh: &CellMesh, cells: &[u32]) -> i64 {
-    let inside = |c: u32| c != NONE && cells.binary_search(&c).is_ok();
-    let arity = mesh.arity();
-    let mut inner_faces = 0i64;
-    for &c in cells {
-        for &nb in &mesh.neighbors[c as usize][..arity] {
-            if nb != NONE && nb > c && inside(nb) {
-                inner_faces += 1;
+/// Breadth-first growth from `start` over cells accepted by `accept` that are not yet labelled
+/// `id`, labelling them `id`. Returns the cells, sorted.
+fn grow(
+    mesh: &CellMesh,
+    start: u32,
+    label: &mut [u32],
+    id: u32,
+    accept: impl Fn(u32) -> bool,
+) -> Vec<u32> {
+    let mut cells = Vec::new();
+    let mut queue = VecDeque::new();
+    label[start as usize] = id;
+    queue.push_back(start);
+    while let Some(c) = queue.pop_front() {
+        cells.push(c);
+        for &nb in &mesh.neighbors[c as usize][..mesh.arity()] {
+            if nb != NONE && label[nb as usize] != id && accept(nb) {
+                label[nb as usize] = id;
+                queue.push_back(nb);
             }
         }
     }
-    let mut chi = cells.len() as i64 - inner_faces;
-    // Inner vertices: every cell around them is in the region. In 2D and 3D all vertices lie on
-    // obstacle or wall boundaries except clip points of a walls-"none" scene, so they are rare;
-    // count them through their stars all the same.
-    let mut vertex_cells: BTreeMap<u32, u32> = BTreeMap::new();
+    cells.sort_unstable();
+    cells
+}
+
+/// Euler characteristic of the open region made of `cells`, all labelled `id`: cells minus inner
+/// faces plus inner edges (3D) minus inner vertices (3D; plus in 2D). A face, edge or vertex is
+/// inner when every cell around it is in the region, which is decided locally: each cell of the
+/// region holding it must have region cells across all its faces that contain it.
+pub(crate) fn euler_of(mesh: &CellMesh, label: &[u32], id: u32, cells: &[u32]) -> i64 {
+    let arity = mesh.arity();
+    let inside = |c: u32| c != NONE && label[c as usize] == id;
+    let mut faces = 0i64;
+    let mut vertex_closed: Vec<(u32, bool)> = Vec::with_capacity(cells.len() * arity);
+    let mut edge_closed: Vec<((u32, u32), bool)> = Vec::new();
     for &c in cells {
-        for &v in mesh.vertices(c) {
-            *vertex_cells.entry(v).or_insert(0) += 1;
+        let v = mesh.vertices(c);
+        let nb = &mesh.neighbors[c as usize][..arity];
+        for &x in nb {
+            if inside(x) && x > c {
+                faces += 1;
+            }
         }
-    }
-    if mesh.dim == 3 {
-        // Inner edges: the cells around the edge form a closed cycle inside the region.
-        let mut edge_cells: BTreeMap<(u32, u32), u32> = BTreeMap::new();
-        for &c in cells {
-            let v = mesh.vertices(c);
+        // The faces containing vertex v[i] are those opposite the other vertices.
+        for i in 0..arity {
+            let closed = (0..arity).filter(|&k| k != i).all(|k| inside(nb[k]));
+            vertex_closed.push((v[i], closed));
+        }
+        if mesh.dim == 3 {
             for i in 0..4 {
                 for j in i + 1..4 {
-                    let e = (v[i].min(v[j]), v[i].max(v[j]));
-                    *edge_cells.entry(e).or_insert(0) += 1;
+                    let closed = (0..4).filter(|&k| k != i && k != j).all(|k| inside(nb[k]));
+                    edge_closed.push(((v[i].min(v[j]), v[i].max(v[j])), closed));
                 }
             }
         }
-        for (&(a, b), &count) in &edge_cells {
-            if count >= 3 && edge_is_inner(mesh, cells, a, b) {
-                chi += 1;
+    }
+    fn inner_count<K: Ord + Copy>(mut pairs: Vec<(K, bool)>) -> i64 {
+        pairs.sort_unstable_by_key(|a| a.0);
+        let mut count = 0;
+        let mut i = 0;
+        while i < pairs.len() {
+            let mut j = i;
+            let mut all = true;
+            while j < pairs.len() && pairs[j].0 == pairs[i].0 {
+                all &= pairs[j].1;
+                j += 1;
             }
-        }
-        for (&v, &count) in &vertex_cells {
-            if count >= 4 && vertex_is_inner(mesh, cells, v) {
-                chi -= 1;
+            if all {
+                count += 1;
             }
+            i = j;
         }
+        count
+    }
+    let inner_vertices = inner_count(vertex_closed);
+    if mesh.dim == 3 {
+        let inner_edges = inner_count(edge_closed);
+        cells.len() as i64 - faces + inner_edges - inner_vertices
     } else {
-        for (&v, &count) in &vertex_cells {
-            if count >= 3 && vertex_is_inner(mesh, cells, v) {
-                chi += 1;
-            }
-        }
+        cells.len() as i64 - faces + inner_vertices
     }
-    chi
-}
-
-/// Whether every cell around edge `(a, b)` belongs to `cells` (the edge is not on the hull).
-fn edge_is_inner(mesh: &CellMesh, cells: &[u32], a: u32, b: u32) -> bool {
-    let Some(&start) = cells
-        .iter()
-        .find(|&&c| mesh.vertices(c).contains(&a) && mesh.vertices(c).contains(&b))
-    else {
-        return false;
-    };
-    let mut current = start;
-    let mut previous = NONE;
-    for _ in 0..cells.len() + 1 {
-        // Step to the neighbour across one of the two faces containing the edge.
-        let v = mesh.vertices(current);
-        let mut next = NONE;
-        for k in 0..4 {
-            // The faces containing the edge are those opposite the other two vertices.
-            if v[k] != a && v[k] != b {
-                let nb = mesh.neighbors[current as usize][k];
-                if nb == NONE {
-                    return false;
-                }
-                if nb != previous {
-                    next = nb;
-                    break;
-                }
-            }
-        }
-        if next == NONE || cells.binary_search(&next).is_err() {
-            return false;
-        }
-        if next == start {
-            return true;
-        }
-        previous = current;
-        current = next;
-    }
-    false
-}
-
-/// Whether every cell around vertex `v` belongs to `cells`.
-fn vertex_is_inner(mesh: &CellMesh, cells: &[u32], v: u32) -> bool {
-    let Some(&start) = cells.iter().find(|&&c| mesh.vertices(c).contains(&v)) else {
-        return false;
-    };
-    let mut seen = vec![start];
-    let mut stack = vec![start];
-    while let Some(c) = stack.pop() {
-        let vs = mesh.vertices(c);
-        for (k, &nb) in mesh.neighbors[c as usize][..mesh.arity()].iter().enumerate() {
-            if vs[k] == v {
-                continue; // the face opposite v does not contain it
-            }
-            if nb == NONE || cells.binary_search(&nb).is_err() {
-                return false;
-            }
-            if !seen.contains(&nb) {
-                seen.push(nb);
-                stack.push(nb);
-            }
-        }
-    }
-    true
 }
 
 /// Splits a connected, non-contractible set of cells into contractible parts.
-fn split_until_contractible(mesh: &CellMesh, set: u32, cells: Vec<u32>) -> Vec<RawRegion> {
+///
+/// The part is cut by breadth-first distance from a seed chosen geometrically (the cell
+/// farthest along the region's longest extent, so the cut lands in the same place whatever the
+/// sampling): the cells nearer than half the largest distance, and the rest. A band around a
+/// pillar becomes two arcs; a shell around a floating box two caps. Stray fragments of a cut
+/// (a few cells whose distance jumps across the threshold) are merged back into the neighbouring
+/// part when that keeps it contractible. Parts that are still not contractible are cut again.
+fn split_until_contractible(
+    mesh: &CellMesh,
+    set: u32,
+    cells: Vec<u32>,
+    label: &mut [u32],
+    next_label: &mut u32,
+) -> Vec<RawRegion> {
     let mut done = Vec::new();
-    let mut todo = vec![cells];
-    // Each split at least halves a part's diameter in the dual graph; bound the work anyway.
-    let mut budget = 64usize;
-    while let Some(part) = todo.pop() {
-        let chi = euler_characteristic(mesh, &part);
+    let mut todo = vec![(label[cells[0] as usize], cells)];
+    // Each cut at least halves a part's depth; bound the work anyway.
+    let mut budget = 32usize;
+    while let Some((id, part)) = todo.pop() {
+        let chi = euler_of(mesh, label, id, &part);
         if chi == 1 || part.len() < 2 || budget == 0 {
             done.push(RawRegion {
                 set,
@@ -239,22 +220,107 @@ fn split_until_contractible(mesh: &CellMesh, set: u32, cells: Vec<u32>) -> Vec<R
             continue;
         }
         budget -= 1;
-        let (near, far) = bisect(mesh, &part);
+        let (near, far) = bisect(mesh, label, id, &part);
+        let mut pieces: Vec<(u32, Vec<u32>)> = Vec::new();
         for half in [near, far] {
-            todo.extend(components(mesh, half));
+            let half_id = *next_label;
+            *next_label += 1;
+            for &c in &half {
+                label[c as usize] = half_id;
+            }
+            for &c in &half {
+                if label[c as usize] != half_id {
+                    continue;
+                }
+                let comp_id = *next_label;
+                *next_label += 1;
+                let comp = grow(mesh, c, label, comp_id, |x| half.binary_search(&x).is_ok());
+                pieces.push((comp_id, comp));
+            }
         }
+        merge_fragments(mesh, label, &mut pieces, part.len());
+        todo.extend(pieces);
     }
     done
 }
 
-/// Breadth-first distances from the part's first cell; cells closer than half the largest
-/// distance form the near part.
-fn bisect(mesh: &CellMesh, part: &[u32]) -> (Vec<u32>, Vec<u32>) {
-    let index = |c: u32| part.binary_search(&c).ok();
+/// Merges each small piece (under 5% of the part it came from) into the neighbouring piece it
+/// shares most faces with, when the union stays contractible.
+fn merge_fragments(
+    mesh: &CellMesh,
+    label: &mut [u32],
+    pieces: &mut Vec<(u32, Vec<u32>)>,
+    total: usize,
+) {
+    pieces.sort_by_key(|(_, cells)| std::cmp::Reverse(cells.len()));
+    let small = (total / 20).max(1);
+    let mut i = pieces.len();
+    while i > 0 {
+        i -= 1;
+        if pieces[i].1.len() > small || pieces.len() < 2 {
+            continue;
+        }
+        let (fid, fragment) = (pieces[i].0, pieces[i].1.clone());
+        // Count shared faces with every other piece.
+        let mut shared: BTreeMap<u32, usize> = BTreeMap::new();
+        for &c in &fragment {
+            for &nb in &mesh.neighbors[c as usize][..mesh.arity()] {
+                if nb != NONE && label[nb as usize] != fid {
+                    *shared.entry(label[nb as usize]).or_insert(0) += 1;
+                }
+            }
+        }
+        let mut candidates: Vec<(usize, u32)> = shared
+            .into_iter()
+            .filter(|(l, _)| pieces.iter().any(|(pid, _)| pid == l))
+            .map(|(l, n)| (n, l))
+            .collect();
+        candidates.sort_by(|a, b| b.cmp(a));
+        for (_, target) in candidates {
+            let Some(j) = pieces.iter().position(|(pid, _)| *pid == target) else {
+                continue;
+            };
+            let mut merged = pieces[j].1.clone();
+            merged.extend_from_slice(&fragment);
+            merged.sort_unstable();
+            for &c in &fragment {
+                label[c as usize] = target;
+            }
+            if euler_of(mesh, label, target, &merged) == 1 {
+                pieces[j].1 = merged;
+                pieces.remove(i);
+                break;
+            }
+            for &c in &fragment {
+                label[c as usize] = fid;
+            }
+        }
+    }
+}
+
+/// Breadth-first distances from the part's seed cell (the first along its longest extent);
+/// cells nearer than half the largest distance form the near half. Both halves sorted.
+fn bisect(mesh: &CellMesh, label: &[u32], id: u32, part: &[u32]) -> (Vec<u32>, Vec<u32>) {
+    let index = |c: u32| {
+        if c != NONE && label[c as usize] == id {
+            part.binary_search(&c).ok()
+        } else {
+            None
+        }
+    };
+    let centroids: Vec<[f64; 3]> = part.iter().map(|&c| mesh.centroid(c)).collect();
+    let axis = longest_axis(mesh.dim, &centroids);
+    let seed = (0..part.len())
+        .min_by(|&i, &j| {
+            centroids[i][axis]
+                .total_cmp(&centroids[j][axis])
+                .then(part[i].cmp(&part[j]))
+        })
+        .unwrap_or(0);
     let mut dist = vec![u32::MAX; part.len()];
     let mut queue = VecDeque::new();
-    dist[0] = 0;
-    queue.push_back(0usize);
+    dist[seed] = 0;
+    queue.push_back(seed);
     let mut max = 0;
     while let Some(i) = queue.pop_front() {
         let c = part[i];
@@ -281,30 +347,16 @@ fn bisect(mesh: &CellMesh, part: &[u32]) -> (Vec<u32>, Vec<u32>) {
     (near, far)
 }
 
-/// Connected components (across shared faces) of a sorted cell set.
-fn components(mesh: &CellMesh, cells: Vec<u32>) -> Vec<Vec<u32>> {
-    let mut seen = vec![false; cells.len()];
-    let mut out = Vec::new();
-    for s in 0..cells.len() {
-        if seen[s] {
-            continue;
+fn longest_axis(dim: usize, points: &[[f64; 3]]) -> usize {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for p in points {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
         }
-        seen[s] = true;
-        let mut comp = vec![cells[s]];
-        let mut stack = vec![cells[s]];
-        while let Some(c) = stack.pop() {
-            for &nb in &mesh.neighbors[c as usize][..mesh.arity()] {
-                if let Ok(j) = cells.binary_search(&nb)
-                    && !seen[j]
-                {
-                    seen[j] = true;
-                    comp.push(nb);
-                    stack.push(nb);
-                }
-            }
-        }
-        comp.sort_unstable();
-        out.push(comp);
     }
-    out
+    (0..dim)
+        .max_by(|&a, &b| (hi[a] - lo[a]).total_cmp(&(hi[b] - lo[b])))
+        .unwrap_or(0)
 }

@@ -9,7 +9,9 @@
 //! subdivided. Every sample therefore knows exactly which obstacles' boundaries it lies on, and
 //! each constraint knows on which side each owner's interior is.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
+
+use smallvec::SmallVec;
 
 use finer_triangulate::predicates::orient2d;
 
@@ -32,7 +34,7 @@ pub(crate) struct BoundarySegment {
     /// Point indices, in the piece's direction.
     pub(crate) ends: [u32; 2],
     /// Owners whose boundary this is, with the side of their interior.
-    pub(crate) owners: Vec<(ObstacleId, Interior)>,
+    pub(crate) owners: SmallVec<[(ObstacleId, Interior); 2]>,
 }
 
 /// The sampled boundary.
@@ -41,7 +43,7 @@ pub(crate) struct Samples2 {
     /// Sample points (distinct).
     pub(crate) points: Vec<[f64; 2]>,
     /// For each point, the obstacles (walls included) whose boundary it lies on, sorted.
-    pub(crate) owners: Vec<Vec<ObstacleId>>,
+    pub(crate) owners: Vec<SmallVec<[ObstacleId; 2]>>,
     /// Constraint segments.
     pub(crate) segments: Vec<BoundarySegment>,
 }
@@ -99,7 +101,7 @@ pub(crate) fn sample(plane: &Planar, walls: WallsMode, h: f64) -> Samples2 {
     }
     // Break points: every edge end point, tested against every edge it could lie on.
     let mut vertices: Vec<[f64; 2]> = edges.iter().flat_map(|e| [e.a, e.b]).collect();
-    vertices.sort_by(|p, q| key(p).cmp(&key(q)));
+    vertices.sort_by_key(key);
     vertices.dedup_by(|p, q| key(p) == key(q));
     let grid = VertexGrid::new(&vertices);
     // Elementary pieces keyed by their (ordered) end points.
@@ -143,11 +145,12 @@ pub(crate) fn sample(plane: &Planar, walls: WallsMode, h: f64) -> Samples2 {
         }
     }
     let mut out = Samples2::default();
-    let mut index: BTreeMap<[u64; 2], u32> = BTreeMap::new();
+    // Looked up only; point order follows the (sorted) pieces.
+    let mut index: HashMap<[u64; 2], u32> = HashMap::new();
     let mut add = |out: &mut Samples2, p: [f64; 2], owners: &[(ObstacleId, Interior)]| -> u32 {
         let i = *index.entry(key(&p)).or_insert_with(|| {
             out.points.push(p);
-            out.owners.push(Vec::new());
+            out.owners.push(SmallVec::new());
             (out.points.len() - 1) as u32
         });
         let list = &mut out.owners[i as usize];
@@ -178,7 +181,7 @@ pub(crate) fn sample(plane: &Planar, walls: WallsMode, h: f64) -> Samples2 {
             if next != prev {
                 out.segments.push(BoundarySegment {
                     ends: [prev, next],
-                    owners: piece.owners.clone(),
+                    owners: piece.owners.iter().copied().collect(),
                 });
             }
             prev = next;

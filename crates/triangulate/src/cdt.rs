@@ -15,7 +15,9 @@
 //! stay on it even where its piece is bent. Repeated segments share their first occurrence's
 //! pieces.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
+
+use smallvec::{SmallVec, smallvec};
 
 use crate::mesh2::{Mesh2, NONE, next, prev, strictly_between};
 use crate::predicates::orient2d;
@@ -35,7 +37,7 @@ pub struct Crossing {
 #[derive(Debug, Clone)]
 pub struct ConstrainedTriangulation2 {
     triangulation: Triangulation2,
-    pieces: Vec<Vec<u32>>,
+    pieces: Vec<SmallVec<[u32; 4]>>,
     crossings: Vec<Crossing>,
 }
 
@@ -114,7 +116,7 @@ pub fn constrained_delaunay_2d(
     }
     let mut inserter = ConstraintInserter {
         mesh,
-        owners: BTreeMap::new(),
+        owners: HashMap::new(),
         pieces: Vec::with_capacity(segments.len()),
         crossings: Vec::new(),
         steiner_owners: BTreeMap::new(),
@@ -135,7 +137,7 @@ pub fn constrained_delaunay_2d(
                 problem: "both ends are the same point",
             });
         }
-        inserter.pieces.push(vec![a, b]);
+        inserter.pieces.push(smallvec![a, b]);
         inserter.inputs.push([a, b]);
         // A repeated segment shares the pieces of its first occurrence.
         match first_occurrence.entry(key(a, b)) {
@@ -215,9 +217,9 @@ fn key(a: u32, b: u32) -> (u32, u32) {
 pub(crate) struct ConstraintInserter {
     pub(crate) mesh: Mesh2,
     /// Which input segments own each constrained edge (an edge can be owned by several when
-    /// segments overlap).
-    owners: BTreeMap<(u32, u32), Vec<u32>>,
-    pieces: Vec<Vec<u32>>,
+    /// segments overlap). Only looked up, never iterated, so its order cannot leak.
+    owners: HashMap<(u32, u32), SmallVec<[u32; 2]>>,
+    pieces: Vec<SmallVec<[u32; 4]>>,
     crossings: Vec<Crossing>,
     /// Vertices at crossings (new, or existing ones a rounded crossing fell on), with the input
     /// segments passing through each.
@@ -244,6 +246,16 @@ enum Obstruction {
 impl ConstraintInserter {
     /// Forces segment `(a, b)` of input segment `owner` into the mesh.
     fn insert(&mut self, owner: u32, a: u32, b: u32) -> Result<(), Error> {
+        // Most segments are already edges (dense boundary samples): no allocation then.
+        if let Some((t, k)) = self
+            .mesh
+            .find_edge(a, b)
+            .or_else(|| self.mesh.find_edge(b, a))
+        {
+            self.mesh.mark_edge(t, k);
+            self.record_owner(owner, a, b);
+            return Ok(());
+        }
         let mut work = vec![(a, b)];
         // Each detour through an existing vertex uses one unit; there are at most as many useful
         // detours as vertices.
@@ -252,8 +264,13 @@ impl ConstraintInserter {
             if a == b {
                 continue;
             }
-            if self.mesh.find_edge(a, b).is_some() || self.mesh.find_edge(b, a).is_some() {
-                self.constrain(owner, a, b);
+            if let Some((t, k)) = self
+                .mesh
+                .find_edge(a, b)
+                .or_else(|| self.mesh.find_edge(b, a))
+            {
+                self.mesh.mark_edge(t, k);
+                self.record_owner(owner, a, b);
                 continue;
             }
             let (crossed, obstruction) = self.trace(owner, a, b);
@@ -300,7 +317,7 @@ impl ConstraintInserter {
                         work.push((x, b));
                         work.push((a, x));
                     } else if genuine {
-                        self.split_at_crossing(owner, a, b, u, w, others)?;
+                        self.split_at_crossing(owner, a, b, u, w, others.to_vec())?;
                         let x = self.last_crossing;
                         work.push((x, b));
                         work.push((a, x));
@@ -499,6 +516,10 @@ impl ConstraintInserter {
 
     fn constrain(&mut self, owner: u32, a: u32, b: u32) {
         self.mesh.mark_constrained(a, b);
+        self.record_owner(owner, a, b);
+    }
+
+    fn record_owner(&mut self, owner: u32, a: u32, b: u32) {
         let owners = self.owners.entry(key(a, b)).or_default();
         if !owners.contains(&owner) {
             owners.push(owner);
@@ -544,7 +565,10 @@ impl ConstraintInserter {
                                 self.pass_through(o, i);
                             }
                             for half in [key(p, i), key(i, q)] {
-                                self.owners.entry(half).or_default().extend(&owners);
+                                self.owners
+                                    .entry(half)
+                                    .or_default()
+                                    .extend(owners.iter().copied());
                             }
                         }
                     }

@@ -519,12 +519,17 @@ impl Mesh2 {
         let Some((t, k)) = self.find_edge(a, b).or_else(|| self.find_edge(b, a)) else {
             return false;
         };
+        self.mark_edge(t, k);
+        true
+    }
+
+    /// Marks edge `k` of triangle `t` constrained on both sides.
+    pub(crate) fn mark_edge(&mut self, t: u32, k: usize) {
         self.has_constraints = true;
         self.tri[t as usize].c |= 1 << k;
         let nb = self.tri[t as usize].n[k];
         let kn = self.neighbor_index(nb, t);
         self.tri[nb as usize].c |= 1 << kn;
-        true
     }
 
     /// Iterates over live finite triangle ids.

@@ -261,6 +261,15 @@ impl Spatial {
             .fold(f64::INFINITY, f64::min)
     }
 
+    /// The point of obstacle `id`'s surface nearest to `p` (`None` for walls and unknown ids).
+    /// Floating point.
+    pub fn closest_boundary_point(&self, id: ObstacleId, p: &[f64; 3]) -> Option<[f64; 3]> {
+        self.mesh(id)?;
+        let tm = self.distance_meshes.get(id.0 as usize - 1)?.as_ref()?;
+        let proj = tm.project_local_point(Vector::new(p[0], p[1], p[2]), false);
+        Some([proj.point.x, proj.point.y, proj.point.z])
+    }
+
     /// Distance from `p` to obstacle `id`: 0 inside or on it, else to its surface (for walls,
     /// to the wall rectangles). Infinite for unknown ids.
     pub fn distance(&self, id: ObstacleId, p: &[f64; 3]) -> f64 {
