@@ -4,6 +4,8 @@
 //! one line on stderr naming the file, the object and the problem, with exit code 2 (bad input or
 //! usage); a negative answer (no path exists) is exit code 1.
 
+mod decompose;
+mod demo;
 mod error;
 mod output;
 mod robot;
@@ -24,12 +26,18 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Decompose the bundled scenes and write pictures and a summary into ./finer-demo/.
+    Demo(demo::DemoArgs),
+    /// The joint cover of a scene: regions, portals, S_W and G_A (finer-decomposition/1 JSON).
+    Decompose(decompose::DecomposeArgs),
     /// Key points, bonds and chains (S_B) of a robot: a .urdf, *.robot.json or *.scene.json file.
     Robot(robot::RobotArgs),
 }
 
 fn run(cli: Cli) -> Result<ExitCode, CliError> {
     match cli.command {
+        Command::Demo(args) => demo::run(&args),
+        Command::Decompose(args) => decompose::run(&args),
         Command::Robot(args) => robot::run(&args),
     }
 }

@@ -109,7 +109,11 @@ pub(crate) fn decompose_planar(
         refinement_rounds: 0,
         phases: clock.phases,
     };
-    let mut cover = assemble(mesh, obstacles, h, free, stats);
+    let bounds = (
+        [plane.bounds.min[0], plane.bounds.min[1], 0.0],
+        [plane.bounds.max[0], plane.bounds.max[1], 0.0],
+    );
+    let mut cover = assemble(mesh, obstacles, h, bounds, free, stats);
     cover.stats.seconds = started.elapsed().as_secs_f64();
     Ok(cover)
 }

@@ -117,7 +117,8 @@ pub(crate) fn decompose_spatial(
         phases: clock.phases,
     };
     let free = free_volume(spatial);
-    let mut cover = assemble(cell_mesh, obstacle_infos(scene), h, free, stats);
+    let bounds = (spatial.bounds.min, spatial.bounds.max);
+    let mut cover = assemble(cell_mesh, obstacle_infos(scene), h, bounds, free, stats);
     cover.stats.seconds = started.elapsed().as_secs_f64();
     Ok(cover)
 }

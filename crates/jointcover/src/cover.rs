@@ -137,6 +137,8 @@ pub struct JointCover {
     pub obstacles: Vec<ObstacleInfo>,
     /// Sampling resolution used.
     pub resolution: f64,
+    /// The workspace box (z from 0 to 0 in 2D).
+    pub bounds: ([f64; 3], [f64; 3]),
     /// Measure of the free space (the box minus the obstacles).
     pub free_measure: f64,
     /// Build figures.
@@ -175,6 +177,7 @@ pub(crate) fn assemble(
     mesh: CellMesh,
     obstacles: Vec<ObstacleInfo>,
     resolution: f64,
+    bounds: ([f64; 3], [f64; 3]),
     free_measure: f64,
     stats: Stats,
 ) -> JointCover {
@@ -214,6 +217,7 @@ pub(crate) fn assemble(
         obstacle_graph,
         obstacles,
         resolution,
+        bounds,
         free_measure,
         stats,
     }

@@ -24,17 +24,24 @@ mod build2;
 mod build3;
 pub mod bundled;
 mod cover;
+pub mod draw;
 mod graph;
 pub mod label;
 pub mod mesh;
 mod regions;
+mod report;
 mod sample2;
 mod sample3;
 pub mod scene;
+mod walk;
 
 pub use cover::{JointCover, ObstacleInfo, Portal, PortalId, Region, RegionId, Stats};
 pub use graph::{Crossing, ObstacleGraph, RegionComplex};
 pub use label::RegionLabel;
+pub use report::{
+    DecompositionReport, ObstacleEntry, ObstacleGraphEntry, PortalEntry, RegionEntry, StatsEntry,
+};
+pub use walk::{Location, TraceEnd, WalkError, WalkStep};
 
 use scene::{Geometry, Scene, SceneError};
 
