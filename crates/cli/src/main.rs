@@ -4,6 +4,8 @@
 //! one line on stderr naming the file, the object and the problem, with exit code 2 (bad input or
 //! usage); a negative answer (no path exists) is exit code 1.
 
+mod classify;
+mod context;
 mod decompose;
 mod demo;
 mod error;
@@ -26,6 +28,8 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// The class and homotopy class of every path in a finer-paths/1 file (finer-classes/1 JSON).
+    Classify(classify::ClassifyArgs),
     /// Decompose the bundled scenes and write pictures and a summary into ./finer-demo/.
     Demo(demo::DemoArgs),
     /// The joint cover of a scene: regions, portals, S_W and G_A (finer-decomposition/1 JSON).
@@ -36,6 +40,7 @@ enum Command {
 
 fn run(cli: Cli) -> Result<ExitCode, CliError> {
     match cli.command {
+        Command::Classify(args) => classify::run(&args),
         Command::Demo(args) => demo::run(&args),
         Command::Decompose(args) => decompose::run(&args),
         Command::Robot(args) => robot::run(&args),
