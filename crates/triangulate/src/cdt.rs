@@ -201,7 +201,7 @@ pub fn constrained_delaunay_2d(
         to_input,
     };
     Ok(ConstrainedTriangulation2 {
-        triangulation: Triangulation2::from_mesh(&built),
+        triangulation: Triangulation2::from_built(built),
         pieces,
         crossings,
     })

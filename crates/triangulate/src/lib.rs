@@ -33,6 +33,7 @@
 #![deny(missing_docs)]
 
 mod cdt;
+mod dc2;
 pub mod exact;
 mod mesh2;
 pub mod order;

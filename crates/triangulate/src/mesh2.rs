@@ -23,7 +23,7 @@ pub(crate) const GHOST: u32 = u32::MAX;
 /// No triangle / no vertex.
 pub(crate) const NONE: u32 = u32::MAX;
 /// Marks the vertex triple of a deleted triangle slot.
-const DEAD: u32 = u32::MAX - 1;
+pub(crate) const DEAD: u32 = u32::MAX - 1;
 
 /// Where a walk from a hint ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -91,6 +91,25 @@ pub(crate) struct Mesh2 {
     link_ghost: u32,
 }
 
+impl Tri {
+    /// A triangle slot with vertices `v`, neighbours `n`, no constraints and a clear mark.
+    #[inline]
+    pub(crate) fn new(v: [u32; 3], n: [u32; 3]) -> Self {
+        Tri {
+            v,
+            n,
+            mark: 0,
+            c: 0,
+        }
+    }
+
+    /// A free (deleted) slot.
+    #[inline]
+    pub(crate) fn dead() -> Self {
+        Tri::new([DEAD; 3], [NONE; 3])
+    }
+}
+
 #[derive(Debug, Clone, Copy)]
 struct Boundary {
     /// Edge start and end, counter-clockwise as seen from inside the cavity.
@@ -145,7 +164,7 @@ impl Mesh2 {
             stack: Vec::new(),
             cavity: Vec::new(),
             boundary: Vec::new(),
-            link: vec![NONE; n],
+            link: Vec::new(),
             link_ghost: NONE,
         };
         // t0 = [a, b, c]; ghosts on the reversed edges: g0 on (c, b), g1 on (a, c), g2 on (b, a).
@@ -163,6 +182,36 @@ impl Mesh2 {
         m.vt[c as usize] = t0;
         m.last = t0;
         m
+    }
+
+    /// A mesh from finished parts: `tri` holds live slots and free slots (`[DEAD; 3]`), without
+    /// constraints and with clear marks; `vt[v]` is a live triangle incident to each vertex `v` or
+    /// `NONE`. The free list is rebuilt so slots are reused lowest first.
+    pub(crate) fn from_parts(pts: Vec<[f64; 2]>, tri: Vec<Tri>, vt: Vec<u32>) -> Self {
+        let mut free: Vec<u32> = (0..tri.len() as u32)
+            .filter(|&t| tri[t as usize].v[0] == DEAD)
+            .collect();
+        free.reverse();
+        let live = tri.len() - free.len();
+        let last = (0..tri.len() as u32)
+            .find(|&t| tri[t as usize].v[0] != DEAD && tri[t as usize].v[2] != GHOST)
+            .unwrap_or(0);
+        Mesh2 {
+            pts,
+            tri,
+            vt,
+            free,
+            live,
+            last,
+            has_constraints: false,
+            rng: 0x9e37_79b9,
+            generation: 0,
+            stack: Vec::new(),
+            cavity: Vec::new(),
+            boundary: Vec::new(),
+            link: Vec::new(),
+            link_ghost: NONE,
+        }
     }
 
     pub(crate) fn alloc(&mut self, v: [u32; 3]) -> u32 {
@@ -198,17 +247,6 @@ impl Mesh2 {
     #[inline]
     pub(crate) fn is_ghost(&self, t: u32) -> bool {
         self.tri[t as usize].v[2] == GHOST
-    }
-
-    /// Number of live finite triangles.
-    pub(crate) fn finite_count(&self) -> usize {
-        self.live - self.ghost_count()
-    }
-
-    fn ghost_count(&self) -> usize {
-        (0..self.tri.len() as u32)
-            .filter(|&t| self.is_alive(t) && self.is_ghost(t))
-            .count()
     }
 
     /// Position of vertex `v` in triangle `t`.
@@ -438,6 +476,10 @@ impl Mesh2 {
             let t = self.cavity[idx];
             self.release(t);
         }
+        // The per-vertex link scratch is sized on first use (finished meshes do not carry it).
+        if self.link.len() < self.pts.len() {
+            self.link.resize(self.pts.len(), NONE);
+        }
         // One new triangle per boundary edge (u, w): [u, w, p], rotated to keep a ghost last.
         for bi in 0..self.boundary.len() {
             let b = self.boundary[bi];
@@ -525,11 +567,6 @@ impl Mesh2 {
         let kn = self.neighbor_index(nb, t);
         self.tri[nb as usize].c |= 1 << kn;
         true
-    }
-
-    /// Iterates over live finite triangle ids.
-    pub(crate) fn finite_triangles(&self) -> impl Iterator<Item = u32> + '_ {
-        (0..self.tri.len() as u32).filter(move |&t| self.is_alive(t) && !self.is_ghost(t))
     }
 
     /// Replaces the two triangles on either side of the edge `k` of `t` by the two triangles on the
@@ -642,9 +679,9 @@ impl Mesh2 {
         Ok(())
     }
 
-    /// Number of live slots (for sizing per-triangle arrays).
-    pub(crate) fn slots(&self) -> usize {
-        self.tri.len()
+    /// Takes the points and triangle slots, dropping everything else.
+    pub(crate) fn into_parts(self) -> (Vec<[f64; 2]>, Vec<Tri>, Vec<u32>) {
+        (self.pts, self.tri, self.vt)
     }
 
     /// Restores the (constrained) Delaunay property by Lawson flips, starting from the edges
@@ -670,14 +707,13 @@ impl Mesh2 {
     pub(crate) fn pop_point(&mut self) {
         self.pts.pop();
         self.vt.pop();
-        self.link.pop();
+        self.link.truncate(self.pts.len());
     }
 
     /// Appends a point that is not yet a vertex, returning its id.
     pub(crate) fn push_point(&mut self, p: [f64; 2]) -> u32 {
         self.pts.push(p);
         self.vt.push(NONE);
-        self.link.push(NONE);
         (self.pts.len() - 1) as u32
     }
 }

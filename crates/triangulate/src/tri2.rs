@@ -4,7 +4,9 @@ use num_bigint::BigInt;
 use num_traits::Zero;
 
 use crate::Error;
-use crate::mesh2::{Inserted, Mesh2, next, prev};
+use rayon::prelude::*;
+
+use crate::mesh2::{DEAD, GHOST, Inserted, Mesh2, NONE, Tri, next, prev};
 use crate::order::insertion_order_2d;
 use crate::predicates::{incircle_sos, orient2d};
 
@@ -93,8 +95,7 @@ pub struct ValidationError(pub String);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn delaunay_2d(points: &[[f64; 2]]) -> Result<Triangulation2, Error> {
-    let built = build_mesh(points)?;
-    Ok(Triangulation2::from_mesh(&built))
+    Ok(Triangulation2::from_built(build_mesh(points)?))
 }
 
 /// A mesh built from input points, with the maps between its vertex ids and input indices.
@@ -109,9 +110,25 @@ pub(crate) struct Built {
     pub(crate) to_input: Vec<u32>,
 }
 
-/// Builds the mutable mesh of `points`.
+/// Inputs at least this large are triangulated in parallel strips (see [`crate::dc2`]).
+const PARALLEL_MIN_POINTS: usize = 200_000;
+
+/// Builds the mutable mesh of `points`: in parallel strips for large inputs when rayon has more
+/// than one thread, else (or if the strips do not work out) sequentially. Both give the same
+/// triangulation, the unique perturbed Delaunay one.
 pub(crate) fn build_mesh(points: &[[f64; 2]]) -> Result<Built, Error> {
     crate::check_points(points)?;
+    let threads = rayon::current_num_threads();
+    if points.len() >= PARALLEL_MIN_POINTS && threads > 1 {
+        if let Some(built) = crate::dc2::build_parallel(points, threads) {
+            return Ok(built);
+        }
+    }
+    build_sequential(points)
+}
+
+/// Builds the mesh of `points` (already checked) by incremental insertion on one thread.
+pub(crate) fn build_sequential(points: &[[f64; 2]]) -> Result<Built, Error> {
     let to_input = insertion_order_2d(points);
     let sorted: Vec<[f64; 2]> = to_input.iter().map(|&i| points[i as usize]).collect();
     let Some((a, b, c)) = initial_triangle(&sorted) else {
@@ -167,6 +184,12 @@ fn degeneracy_error(points: &[[f64; 2]]) -> Error {
     }
 }
 
+/// Whether a slot holds a live finite triangle.
+#[inline]
+fn is_finite_slot(t: &Tri) -> bool {
+    t.v[0] != DEAD && t.v[2] != GHOST
+}
+
 /// First counter-clockwise proper triangle of points in the given order, if any.
 fn initial_triangle(points: &[[f64; 2]]) -> Option<(u32, u32, u32)> {
     let pa = points.first()?;
@@ -188,55 +211,88 @@ fn initial_triangle(points: &[[f64; 2]]) -> Option<(u32, u32, u32)> {
 
 impl Triangulation2 {
     /// Compacts a mesh: finite triangles only, neighbours across the hull become [`NO_NEIGHBOR`],
-    /// vertex ids mapped back to input indices.
-    pub(crate) fn from_mesh(built: &Built) -> Self {
+    /// vertex ids mapped back to input indices. The mesh's storage is released as soon as it has
+    /// been read, and the large arrays are filled in parallel chunks.
+    pub(crate) fn from_built(built: Built) -> Self {
         let Built {
             mesh,
             representative,
             to_input,
         } = built;
-        let slots = mesh.slots();
+        let (pts, tri, vt) = mesh.into_parts();
+        let slots = tri.len();
+        // Slot chunks, each with its number of finite triangles and first compact index.
+        let chunk = slots.div_ceil(64).max(1024);
+        let counts: Vec<usize> = tri
+            .par_chunks(chunk)
+            .map(|c| c.iter().filter(|t| is_finite_slot(t)).count())
+            .collect();
+        let nt: usize = counts.iter().sum();
         let mut compact = vec![NO_NEIGHBOR; slots];
-        let mut triangles = Vec::with_capacity(mesh.finite_count());
-        for t in mesh.finite_triangles() {
-            compact[t as usize] = triangles.len() as u32;
-            triangles.push(mesh.tri[t as usize].v.map(|v| to_input[v as usize]));
+        let mut first = Vec::with_capacity(counts.len());
+        let mut acc = 0u32;
+        for &c in &counts {
+            first.push(acc);
+            acc += c as u32;
         }
-        let mut neighbors = Vec::with_capacity(triangles.len());
-        let mut constrained = Vec::with_capacity(triangles.len());
-        for t in mesh.finite_triangles() {
-            let n = mesh.tri[t as usize].n;
-            neighbors.push(n.map(|u| compact[u as usize]));
-            constrained.push(mesh.tri[t as usize].c);
-        }
-        let n = mesh.pts.len();
-        let mut points = vec![[0.0; 2]; n];
-        for (k, p) in mesh.pts.iter().enumerate() {
-            points[to_input[k] as usize] = *p;
-        }
-        let mut vertex_triangle = vec![NO_NEIGHBOR; n];
-        for (i, tri) in triangles.iter().enumerate() {
-            for &v in tri {
-                vertex_triangle[v as usize] = i as u32;
+        compact
+            .par_chunks_mut(chunk)
+            .zip(tri.par_chunks(chunk))
+            .zip(first.par_iter())
+            .for_each(|((out, slots), &start)| {
+                let mut next_id = start;
+                for (o, t) in out.iter_mut().zip(slots) {
+                    if is_finite_slot(t) {
+                        *o = next_id;
+                        next_id += 1;
+                    }
+                }
+            });
+        let mut triangles = vec![[0u32; 3]; nt];
+        let mut neighbors = vec![[0u32; 3]; nt];
+        let mut constrained = vec![0u8; nt];
+        {
+            // Output slices matching the slot chunks.
+            let mut parts = Vec::with_capacity(counts.len());
+            let (mut tr, mut nb, mut cs) =
+                (&mut triangles[..], &mut neighbors[..], &mut constrained[..]);
+            for &c in &counts {
+                let (a, rest_t) = tr.split_at_mut(c);
+                let (b, rest_n) = nb.split_at_mut(c);
+                let (d, rest_c) = cs.split_at_mut(c);
+                parts.push((a, b, d));
+                tr = rest_t;
+                nb = rest_n;
+                cs = rest_c;
             }
-        }
-        let mut representative = representative.clone();
-        // Points added after the input (constraint crossings) stand for themselves.
-        representative.extend(representative.len() as u32..n as u32);
-        for i in 0..n {
-            let r = representative[i] as usize;
-            if r != i {
-                vertex_triangle[i] = vertex_triangle[r];
-            }
+            parts
+                .into_par_iter()
+                .zip(tri.par_chunks(chunk))
+                .for_each(|((tr, nb, cs), slots)| {
+                    let finite = slots.iter().filter(|t| is_finite_slot(t));
+                    for (((t, n), c), s) in tr
+                        .iter_mut()
+                        .zip(nb.iter_mut())
+                        .zip(cs.iter_mut())
+                        .zip(finite)
+                    {
+                        *t = s.v.map(|v| to_input[v as usize]);
+                        *n = s.n.map(|u| compact[u as usize]);
+                        *c = s.c;
+                    }
+                });
         }
         // Hull: follow ghost triangles. Ghost [a, b, G] has its neighbour ghost [b, c, G] across
         // edge 0, so this walks the hull clockwise; reverse for counter-clockwise.
         let mut hull = Vec::new();
-        if let Some(g0) = (0..slots as u32).find(|&t| mesh.is_alive(t) && mesh.is_ghost(t)) {
+        if let Some(g0) = (0..slots as u32).find(|&t| {
+            let s = &tri[t as usize];
+            s.v[0] != DEAD && s.v[2] == GHOST
+        }) {
             let mut g = g0;
             loop {
-                hull.push(to_input[mesh.tri[g as usize].v[0] as usize]);
-                g = mesh.tri[g as usize].n[0];
+                hull.push(to_input[tri[g as usize].v[0] as usize]);
+                g = tri[g as usize].n[0];
                 if g == g0 {
                     break;
                 }
@@ -244,6 +300,42 @@ impl Triangulation2 {
             hull.reverse();
             if let Some(pos) = (0..hull.len()).min_by_key(|&i| hull[i]) {
                 hull.rotate_left(pos);
+            }
+        }
+        // A finite triangle at each mesh vertex: its `vt`, or for a ghost the finite triangle
+        // across its hull edge (which has both of the ghost's finite vertices).
+        let vt_compact: Vec<u32> = vt
+            .par_iter()
+            .map(|&t| {
+                if t == NONE {
+                    NO_NEIGHBOR
+                } else if tri[t as usize].v[2] == GHOST {
+                    compact[tri[t as usize].n[2] as usize]
+                } else {
+                    compact[t as usize]
+                }
+            })
+            .collect();
+        drop(tri);
+        drop(compact);
+        drop(vt);
+        let n = pts.len();
+        let mut points = vec![[0.0; 2]; n];
+        let mut vertex_triangle = vec![NO_NEIGHBOR; n];
+        for (k, p) in pts.iter().enumerate() {
+            let i = to_input[k] as usize;
+            points[i] = *p;
+            vertex_triangle[i] = vt_compact[k];
+        }
+        drop(pts);
+        drop(vt_compact);
+        let mut representative = representative;
+        // Points added after the input (constraint crossings) stand for themselves.
+        representative.extend(representative.len() as u32..n as u32);
+        for i in 0..n {
+            let r = representative[i] as usize;
+            if r != i {
+                vertex_triangle[i] = vertex_triangle[r];
             }
         }
         Triangulation2 {
