@@ -73,34 +73,19 @@ impl Approx {
             e: self.v.abs() * o.e + o.v.abs() * self.e + self.e * o.e + U * v.abs(),
         }
     }
-
-    /// `None` when the divisor's sign is uncertain.
-    fn div(self, o: Approx) -> Option<Self> {
-        let d = o.v.abs() - o.e;
-        if d <= 0.0 || !d.is_finite() {
-            return None;
-        }
-        let v = self.v / o.v;
-        // |x'/y' - x/y| = |x' y - x y'| / |y y'| ≤ (ex + |x/y| ey) / (|y| - ey).
-        Some(Approx {
-            v,
-            e: (self.e + v.abs() * o.e) / d + U * v.abs(),
-        })
-    }
-
-    fn sqrt(self) -> Self {
-        let v = self.v.max(0.0).sqrt();
-        let lo = (self.v - self.e).max(0.0).sqrt();
-        let hi = (self.v + self.e).max(0.0).sqrt();
-        Approx {
-            v,
-            e: (hi - v).max(v - lo) + U * v,
-        }
-    }
 }
+
+/// Values below this are treated as possibly underflowed (their rounding error is then not
+/// relative), so the disk test gives up on them.
+const TINY: f64 = 1e-270;
 
 /// Whether the closed circumdisk of the counter-clockwise triangle `a, b, c` lies strictly
 /// inside the open slab `lo < x < hi` (either bound may be infinite). Errs only towards `false`.
+///
+/// With `b, c` relative to `a`, `D = 2 (b × c) > 0` and the circumcentre `a + (Nx, Ny) / D`,
+/// `Nx = c_y |b|² - b_y |c|²`, `Ny = b_x |c|² - c_x |b|²`, the radius is `√(Nx² + Ny²) / D`, so
+/// the disk stays left of `hi` exactly when `L = (hi - a_x) D - Nx > 0` and `L² > Nx² + Ny²`
+/// (and symmetrically for `lo`): polynomials, evaluated with tracked error bounds.
 pub(crate) fn disk_within(a: &[f64; 2], b: &[f64; 2], c: &[f64; 2], lo: f64, hi: f64) -> bool {
     let ax = Approx::exact(a[0]);
     let ay = Approx::exact(a[1]);
@@ -110,28 +95,23 @@ pub(crate) fn disk_within(a: &[f64; 2], b: &[f64; 2], c: &[f64; 2], lo: f64, hi:
     let cy = Approx::exact(c[1]).sub(ay);
     let b2 = bx.mul(bx).add(by.mul(by));
     let c2 = cx.mul(cx).add(cy.mul(cy));
-    let d = bx.mul(cy).sub(by.mul(cx));
-    let d2 = d.add(d);
-    let (Some(ux), Some(uy)) = (
-        cy.mul(b2).sub(by.mul(c2)).div(d2),
-        bx.mul(c2).sub(cx.mul(b2)).div(d2),
-    ) else {
-        return false;
+    let det = bx.mul(cy).sub(by.mul(cx));
+    let d = det.add(det);
+    let nx = cy.mul(b2).sub(by.mul(c2));
+    let ny = bx.mul(c2).sub(cx.mul(b2));
+    let q = nx.mul(nx).add(ny.mul(ny));
+    // An upper bound on Nx² + Ny², rounded up.
+    let q_hi = (q.v + 2.0 * q.e) * (1.0 + 8.0 * U);
+    // `l` must be certainly positive with `l²` certainly above `q`.
+    let clears = |l: Approx| {
+        let l_lo = l.v - 2.0 * l.e;
+        l_lo > TINY && q.v > TINY && l_lo * l_lo * (1.0 - 8.0 * U) > q_hi
     };
-    let r = ux.mul(ux).add(uy.mul(uy)).sqrt();
-    let centre = ax.add(ux);
-    // Twice the tracked bound covers the rounding of the bound computations themselves.
-    if hi.is_finite() {
-        let right = centre.add(r);
-        if !(right.v + 2.0 * right.e < hi) {
-            return false;
-        }
+    if hi.is_finite() && !clears(Approx::exact(hi).sub(ax).mul(d).sub(nx)) {
+        return false;
     }
-    if lo.is_finite() {
-        let left = centre.sub(r);
-        if !(left.v - 2.0 * left.e > lo) {
-            return false;
-        }
+    if lo.is_finite() && !clears(nx.sub(Approx::exact(lo).sub(ax).mul(d))) {
+        return false;
     }
     true
 }
@@ -510,6 +490,56 @@ mod tests {
         // A needle: huge circle, never final.
         let (a, b, c) = ([0.0, 0.0], [1.0, 1e-40], [2.0, 0.0]);
         assert!(!disk_within(&a, &b, &c, -10.0, 10.0));
+    }
+
+    /// Exact version of the disk test, in rationals.
+    fn exact_within(p: [[f64; 2]; 3], lo: f64, hi: f64) -> bool {
+        use num_rational::BigRational;
+        use num_traits::{Signed, Zero};
+        let r = |x: f64| BigRational::from_float(x).unwrap();
+        let [a, b, c] = p;
+        let (bx, by) = (r(b[0]) - r(a[0]), r(b[1]) - r(a[1]));
+        let (cx, cy) = (r(c[0]) - r(a[0]), r(c[1]) - r(a[1]));
+        let b2 = &bx * &bx + &by * &by;
+        let c2 = &cx * &cx + &cy * &cy;
+        let d = (&bx * &cy - &by * &cx) * r(2.0);
+        let nx = &cy * &b2 - &by * &c2;
+        let ny = &bx * &c2 - &cx * &b2;
+        let q = &nx * &nx + &ny * &ny;
+        let clears = |l: BigRational| l.is_positive() && &l * &l > q;
+        assert!(d.is_positive() && !q.is_zero());
+        (!hi.is_finite() || clears((r(hi) - r(a[0])) * &d - &nx))
+            && (!lo.is_finite() || clears(&nx - (r(lo) - r(a[0])) * &d))
+    }
+
+    #[test]
+    fn disk_test_agrees_with_exact_arithmetic() {
+        let mut rng = SplitMix64::new(21);
+        let mut unit = || rng.next_u64() as f64 / 2f64.powi(64);
+        let (mut yes, mut exact_yes) = (0, 0);
+        for case in 0..4000 {
+            let scale = [1.0, 1e-30, 1e30, 3.0][case % 4];
+            let mut p = [[0.0; 2]; 3];
+            for q in &mut p {
+                *q = [unit() * scale, unit() * scale];
+            }
+            if crate::predicates::orient2d(&p[0], &p[1], &p[2]) <= 0.0 {
+                p.swap(1, 2);
+            }
+            if crate::predicates::orient2d(&p[0], &p[1], &p[2]) <= 0.0 {
+                continue;
+            }
+            // Bounds near the disk's extent, so both answers occur.
+            let lo = (unit() - 0.6) * scale;
+            let hi = (unit() + 0.6) * scale;
+            let fast = disk_within(&p[0], &p[1], &p[2], lo, hi);
+            let exact = exact_within(p, lo, hi);
+            assert!(!fast || exact, "{p:?} {lo} {hi}");
+            yes += usize::from(fast);
+            exact_yes += usize::from(exact);
+        }
+        // Conservative, but not uselessly so.
+        assert!(exact_yes > 100 && yes * 10 >= exact_yes * 9, "{yes} of {exact_yes}");
     }
 
     #[test]
