@@ -103,11 +103,19 @@ pub fn constrained_delaunay_2d(
             });
         }
     }
+    constrain(build_mesh(points)?, segments)
+}
+
+/// Inserts `segments` (end points in range) into the Delaunay mesh `built` of the input points.
+pub(crate) fn constrain(
+    built: Built,
+    segments: &[[u32; 2]],
+) -> Result<ConstrainedTriangulation2, Error> {
     let Built {
         mesh,
         representative,
         mut to_input,
-    } = build_mesh(points)?;
+    } = built;
     let mut to_internal = vec![0u32; to_input.len()];
     for (k, &i) in to_input.iter().enumerate() {
         to_internal[i as usize] = k as u32;

@@ -539,7 +539,10 @@ mod tests {
             exact_yes += usize::from(exact);
         }
         // Conservative, but not uselessly so.
-        assert!(exact_yes > 100 && yes * 10 >= exact_yes * 9, "{yes} of {exact_yes}");
+        assert!(
+            exact_yes > 100 && yes * 10 >= exact_yes * 9,
+            "{yes} of {exact_yes}"
+        );
     }
 
     #[test]
@@ -603,6 +606,44 @@ mod tests {
             .flat_map(|i| (0..450).map(move |j| [f64::from(i), f64::from(j)]))
             .collect();
         assert!(same_as_sequential(&grid, 2));
+    }
+
+    #[test]
+    fn constraints_in_a_parallel_mesh_give_the_sequential_result() {
+        // Small convex polygons in grid cells, their edges as constraints.
+        let mut rng = SplitMix64::new(14);
+        let (mut pts, mut segs) = (Vec::new(), Vec::new());
+        for i in 0..16 {
+            for j in 0..16 {
+                let first = pts.len() as u32;
+                for k in 0..6 {
+                    let a = f64::from(k) + 0.3 * (rng.next_u64() as f64 / 2f64.powi(64));
+                    let a = a * std::f64::consts::TAU / 6.0;
+                    pts.push([
+                        f64::from(i) + 0.5 + 0.3 * a.cos(),
+                        f64::from(j) + 0.5 + 0.3 * a.sin(),
+                    ]);
+                    segs.push([first + k, first + (k + 1) % 6]);
+                }
+            }
+        }
+        // And a few long segments crossing many polygons and each other.
+        let n = pts.len() as u32;
+        pts.extend([[0.0, 0.0], [16.0, 16.0], [0.0, 16.0], [16.0, 0.0]]);
+        segs.extend([[n, n + 1], [n + 2, n + 3]]);
+        let par = build_parallel(&pts, 3).unwrap();
+        let seq = build_sequential(&pts).unwrap();
+        let par = crate::cdt::constrain(par, &segs).unwrap();
+        let seq = crate::cdt::constrain(seq, &segs).unwrap();
+        par.triangulation().validate().unwrap();
+        assert_eq!(
+            geometric(par.triangulation()),
+            geometric(seq.triangulation())
+        );
+        for i in 0..segs.len() {
+            assert_eq!(par.pieces(i), seq.pieces(i));
+        }
+        assert_eq!(par.crossings(), seq.crossings());
     }
 
     #[test]

@@ -688,6 +688,11 @@ impl Mesh2 {
     /// given as vertex pairs. Constrained and hull edges are never flipped.
     pub(crate) fn legalize(&mut self, mut stack: Vec<(u32, u32)>) {
         while let Some((a, b)) = stack.pop() {
+            // Hull edges (to the ghost vertex, as a point inserted beyond the hull leaves on its
+            // cavity boundary) are never flipped.
+            if a == GHOST || b == GHOST {
+                continue;
+            }
             let Some((t, k)) = self.find_edge(a, b) else {
                 continue;
             };

@@ -226,3 +226,50 @@ fn bad_constraints_are_errors() {
     );
     assert!(err.to_string().contains("same point"));
 }
+
+/// Fuzzer find: a rounded crossing point of two segments landed outside the convex hull, and
+/// legalizing after its insertion looked up the hull edges to the ghost vertex (index out of
+/// bounds).
+#[test]
+fn regression_crossing_point_outside_the_hull() {
+    let points: Vec<[f64; 2]> = vec![
+        [1.393796574908164e42, 4.699999999999999],
+        [7.174648137343064e-43, 1.2000000000000002],
+        [0.2, -10.700000000000001],
+        [0.0, 1.0],
+        [0.0, 0.4],
+        [1.2000000000000002, 1.1],
+        [1.5, 7.174648137343064e-43],
+        [0.30000000000000004, -2.1999999999999993],
+        [0.2, 4.699999999999999],
+        [7.174648137343064e-43, 0.30000000000000004],
+        [1.393796574908164e42, 0.1],
+        [0.0, 0.0],
+        [0.0, 0.0],
+        [0.0, 0.0],
+        [0.0, 1.393796574908164e42],
+        [0.0, 7.174648137343064e-43],
+        [1.3, 1.393796574908164e42],
+        [0.6000000000000001, 0.0],
+        [0.2, -8.7],
+        [0.0, 0.0],
+        [1.0, 0.5],
+        [0.1, 0.5],
+        [1.3, 0.8],
+        [-1.0, 1.0],
+        [0.1, 0.0],
+    ];
+    let segments = [
+        [16, 10],
+        [3, 1],
+        [0, 20],
+        [7, 17],
+        [18, 8],
+        [15, 18],
+        [19, 8],
+        [2, 0],
+    ];
+    let cdt = constrained_delaunay_2d(&points, &segments).unwrap();
+    cdt.triangulation().validate().unwrap();
+    check_pieces(&cdt, &segments);
+}
