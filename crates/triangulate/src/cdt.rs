@@ -129,6 +129,7 @@ pub(crate) fn constrain(
         crossing_vertices: std::collections::BTreeSet::new(),
         inputs: Vec::with_capacity(segments.len()),
         last_crossing: NONE,
+        tangled: false,
     };
     let mut first_occurrence: BTreeMap<(u32, u32), usize> = BTreeMap::new();
     let mut repeats = Vec::new();
@@ -235,6 +236,8 @@ pub(crate) struct ConstraintInserter {
     inputs: Vec<[u32; 2]>,
     /// The vertex made by the latest [`Self::split_at_crossing`].
     last_crossing: u32,
+    /// Set when a piece would have looped back through its own segment's chain.
+    tangled: bool,
 }
 
 /// What the walk along a segment found first.
@@ -257,6 +260,9 @@ impl ConstraintInserter {
         // detours as vertices.
         let mut steiner_budget = self.mesh.pts.len() + 16;
         while let Some((a, b)) = work.pop() {
+            if self.tangled {
+                break;
+            }
             if a == b {
                 continue;
             }
@@ -338,6 +344,11 @@ impl ConstraintInserter {
                     }
                 }
             }
+        }
+        if self.tangled {
+            return Err(Error::TangledConstraints {
+                index: owner as usize,
+            });
         }
         Ok(())
     }
@@ -493,6 +504,12 @@ impl ConstraintInserter {
             return;
         }
         let chain = &mut self.pieces[owner as usize];
+        if chain.contains(&v) {
+            // The piece would loop back through a vertex of its own segment: rounded crossing
+            // points have bent the pieces too far for the segments to be resolved.
+            self.tangled = true;
+            return;
+        }
         for i in 0..chain.len().saturating_sub(1) {
             if (chain[i], chain[i + 1]) == (a, b) {
                 chain.insert(i + 1, v);

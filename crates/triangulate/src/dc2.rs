@@ -28,9 +28,9 @@
 
 use rayon::prelude::*;
 
-use crate::mesh2::{DEAD, GHOST, Mesh2, NONE, Tri, next, prev};
+use crate::mesh2::{DEAD, GHOST, Mesh2, NONE, Storage, Tri, next, prev};
 use crate::predicates::lex_cmp;
-use crate::tri2::{Built, build_sequential};
+use crate::tri2::{Built, build_sequential, build_sequential_in};
 
 /// Smallest strip worth building on its own.
 const MIN_STRIP: usize = 64;
@@ -170,12 +170,20 @@ pub(crate) fn build_parallel(points: &[[f64; 2]], pieces: usize) -> Option<Built
             (lo, hi)
         })
         .collect();
+    // The strips' long-lived arrays are allocated here, on the calling thread: blocks allocated by
+    // a worker can stay in its allocator arena after they are freed, and the stitched mesh reuses
+    // the first strip's slot array in place.
+    let storage: Vec<Storage> = input
+        .iter()
+        .map(|v| Storage::with_capacity(v.len()))
+        .collect();
     let built: Vec<Option<(Built, Vec<bool>)>> = input
         .par_iter()
         .zip(slab.par_iter())
-        .map(|(idx, &(lo, hi))| {
+        .zip(storage.into_par_iter())
+        .map(|((idx, &(lo, hi)), storage)| {
             let pts: Vec<[f64; 2]> = idx.iter().map(|&i| points[i as usize]).collect();
-            let built = build_sequential(&pts).ok()?;
+            let built = build_sequential_in(&pts, storage).ok()?;
             let m = &built.mesh;
             let final_tri = m
                 .tri

@@ -91,6 +91,38 @@ pub(crate) struct Mesh2 {
     link_ghost: u32,
 }
 
+/// Arrays for building the mesh of `n` points, allocated up front (by whichever thread should
+/// own them).
+#[derive(Debug, Default)]
+pub(crate) struct Storage {
+    /// Triangle slots (about `2n`).
+    pub(crate) tri: Vec<Tri>,
+    /// Points in insertion order.
+    pub(crate) pts: Vec<[f64; 2]>,
+    /// Vertex-to-triangle map.
+    pub(crate) vt: Vec<u32>,
+    /// Insertion scratch, one entry per vertex.
+    pub(crate) link: Vec<u32>,
+    /// Mesh vertex → input index.
+    pub(crate) to_input: Vec<u32>,
+    /// Input index → representative.
+    pub(crate) representative: Vec<u32>,
+}
+
+impl Storage {
+    /// Room for a mesh of `n` points.
+    pub(crate) fn with_capacity(n: usize) -> Self {
+        Storage {
+            tri: Vec::with_capacity(2 * n + 8),
+            pts: Vec::with_capacity(n),
+            vt: Vec::with_capacity(n),
+            link: Vec::with_capacity(n),
+            to_input: Vec::with_capacity(n),
+            representative: Vec::with_capacity(n),
+        }
+    }
+}
+
 impl Tri {
     /// A triangle slot with vertices `v`, neighbours `n`, no constraints and a clear mark.
     #[inline]
@@ -148,13 +180,29 @@ pub(crate) fn strictly_between(a: &[f64; 2], b: &[f64; 2], p: &[f64; 2]) -> bool
 
 impl Mesh2 {
     /// A mesh of one counter-clockwise triangle `a, b, c` of `pts` and its three ghosts.
-    pub(crate) fn new(pts: Vec<[f64; 2]>, a: u32, b: u32, c: u32) -> Self {
+    ///
+    /// The slot, vertex-to-triangle and link arrays are taken from `storage` (their capacity is
+    /// kept, so a caller can decide which thread allocates the large arrays).
+    pub(crate) fn new_in(
+        pts: Vec<[f64; 2]>,
+        a: u32,
+        b: u32,
+        c: u32,
+        storage: &mut Storage,
+    ) -> Self {
         debug_assert!(orient2d(&pts[a as usize], &pts[b as usize], &pts[c as usize]) > 0.0);
         let n = pts.len();
+        let mut tri = std::mem::take(&mut storage.tri);
+        tri.clear();
+        let mut vt = std::mem::take(&mut storage.vt);
+        vt.clear();
+        vt.resize(n, NONE);
+        let mut link = std::mem::take(&mut storage.link);
+        link.clear();
         let mut m = Mesh2 {
             pts,
-            tri: Vec::with_capacity(2 * n + 8),
-            vt: vec![NONE; n],
+            tri,
+            vt,
             free: Vec::new(),
             live: 0,
             last: 0,
@@ -164,7 +212,7 @@ impl Mesh2 {
             stack: Vec::new(),
             cavity: Vec::new(),
             boundary: Vec::new(),
-            link: Vec::new(),
+            link,
             link_ghost: NONE,
         };
         // t0 = [a, b, c]; ghosts on the reversed edges: g0 on (c, b), g1 on (a, c), g2 on (b, a).

@@ -6,7 +6,7 @@ use num_traits::Zero;
 use crate::Error;
 use rayon::prelude::*;
 
-use crate::mesh2::{DEAD, GHOST, Inserted, Mesh2, NONE, Tri, next, prev};
+use crate::mesh2::{DEAD, GHOST, Inserted, Mesh2, NONE, Storage, Tri, next, prev};
 use crate::order::insertion_order_2d;
 use crate::predicates::{incircle_sos, orient2d};
 
@@ -129,13 +129,26 @@ pub(crate) fn build_mesh(points: &[[f64; 2]]) -> Result<Built, Error> {
 
 /// Builds the mesh of `points` (already checked) by incremental insertion on one thread.
 pub(crate) fn build_sequential(points: &[[f64; 2]]) -> Result<Built, Error> {
-    let to_input = insertion_order_2d(points);
-    let sorted: Vec<[f64; 2]> = to_input.iter().map(|&i| points[i as usize]).collect();
+    build_sequential_in(points, Storage::with_capacity(points.len()))
+}
+
+/// [`build_sequential`] with the mesh's arrays taken from `storage`.
+pub(crate) fn build_sequential_in(
+    points: &[[f64; 2]],
+    mut storage: Storage,
+) -> Result<Built, Error> {
+    let order = insertion_order_2d(points);
+    let mut to_input = std::mem::take(&mut storage.to_input);
+    to_input.clear();
+    to_input.extend_from_slice(&order);
+    drop(order);
+    let mut sorted = std::mem::take(&mut storage.pts);
+    sorted.clear();
+    sorted.extend(to_input.iter().map(|&i| points[i as usize]));
     let Some((a, b, c)) = initial_triangle(&sorted) else {
         return Err(degeneracy_error(points));
     };
-    let mut to_input = to_input;
-    let mut mesh = Mesh2::new(sorted, a, b, c);
+    let mut mesh = Mesh2::new_in(sorted, a, b, c, &mut storage);
     let mut duplicates = Vec::new();
     for k in 0..points.len() as u32 {
         if k == a || k == b || k == c {
@@ -149,7 +162,9 @@ pub(crate) fn build_sequential(points: &[[f64; 2]]) -> Result<Built, Error> {
             duplicates.push((k, v));
         }
     }
-    let mut representative: Vec<u32> = (0..points.len() as u32).collect();
+    let mut representative = std::mem::take(&mut storage.representative);
+    representative.clear();
+    representative.extend(0..points.len() as u32);
     for (k, v) in duplicates {
         representative[to_input[k as usize] as usize] = to_input[v as usize];
     }

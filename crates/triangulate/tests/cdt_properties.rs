@@ -273,3 +273,33 @@ fn regression_crossing_point_outside_the_hull() {
     cdt.triangulation().validate().unwrap();
     check_pieces(&cdt, &segments);
 }
+
+/// Fuzzer find: with coordinates from 1e-43 to 1e42 the rounded crossing points bend a long
+/// segment's pieces so far that its chain looped back through its own start vertex, leaving a
+/// piece that was not a constrained edge. Such input must give a valid result or the typed
+/// `TangledConstraints` error, never a wrong triangulation.
+#[test]
+fn regression_pieces_bent_into_a_loop() {
+    let points: Vec<[f64; 2]> = vec![
+        [1.2000000000000002, 5.68515625],
+        [1.0, 0.0],
+        [0.4, 1.2000000000000002],
+        [1.1, 1.5],
+        [7.174648137343064e-43, 0.30000000000000004],
+        [1.393796574908164e42, 25.599609375],
+        [-12.8, 0.0],
+        [0.0, 7.174648137343064e-43],
+        [1.3, 1.393796574908164e42],
+        [0.0, 0.30000000000000004],
+        [0.2, 0.000390625],
+        [1.0, 1.5],
+    ];
+    let segments = [[7, 8], [5, 9], [11, 6], [9, 3], [0, 4], [10, 3], [2, 1]];
+    match constrained_delaunay_2d(&points, &segments) {
+        Ok(cdt) => {
+            cdt.triangulation().validate().unwrap();
+            check_pieces(&cdt, &segments);
+        }
+        Err(e) => assert!(matches!(e, Error::TangledConstraints { .. }), "{e}"),
+    }
+}
