@@ -124,6 +124,7 @@ fn quantizer(lo: f64, hi: f64, levels: f64) -> impl Fn(f64) -> u32 {
 }
 
 /// Hilbert keys of `points` relative to their bounding box.
+#[cfg(test)]
 pub(crate) fn hilbert_keys_2d(points: &[[f64; 2]]) -> Vec<u64> {
     let (lo, hi) = bounding_box(points);
     let levels = f64::from(1u32 << BITS_2D);
@@ -179,7 +180,7 @@ pub(crate) fn brio_order(keys: &[u64], seed: u64) -> Vec<u32> {
     items.into_iter().map(|(_, i)| i).collect()
 }
 
-fn multiscale_sort(items: &mut [(u64, u32)]) {
+fn multiscale_sort<T: Ord + Send>(items: &mut [T]) {
     let mut end = items.len();
     // Iterate instead of recursing: sort the tail of each round, then shrink to its head.
     while end > 0 {
@@ -200,8 +201,28 @@ fn multiscale_sort(items: &mut [(u64, u32)]) {
 }
 
 /// The insertion order finer uses for a 2D point set: BRIO rounds along a Hilbert curve.
+///
+/// The same order as [`brio_order`] of the Hilbert keys, computed on packed `key << 32 | index`
+/// words (a 2D key has 32 bits), which halves the memory traffic of the shuffle and the sorts.
 pub fn insertion_order_2d(points: &[[f64; 2]]) -> Vec<u32> {
-    brio_order(&hilbert_keys_2d(points), 0x005e_ed2d)
+    let (lo, hi) = bounding_box(points);
+    let levels = f64::from(1u32 << BITS_2D);
+    let qx = quantizer(lo[0], hi[0], levels);
+    let qy = quantizer(lo[1], hi[1], levels);
+    let word = |(i, p): (usize, &[f64; 2])| (hilbert_2d(qx(p[0]), qy(p[1])) << 32) | i as u64;
+    let mut items: Vec<u64> = if points.len() >= PARALLEL_THRESHOLD {
+        points.par_iter().enumerate().map(word).collect()
+    } else {
+        points.iter().enumerate().map(word).collect()
+    };
+    let n = items.len();
+    let mut rng = SplitMix64::new(0x005e_ed2d ^ (n as u64).wrapping_mul(0x2545_f491_4f6c_dd1d));
+    for i in (1..n).rev() {
+        let j = rng.below(i + 1);
+        items.swap(i, j);
+    }
+    multiscale_sort(&mut items);
+    items.into_iter().map(|w| w as u32).collect()
 }
 
 /// The insertion order finer uses for a 3D point set: BRIO rounds along a Hilbert curve.
@@ -250,6 +271,18 @@ mod tests {
         let mut keys: Vec<u64> = cells.iter().map(|c| c.0).collect();
         keys.dedup();
         assert_eq!(keys.len(), 64);
+    }
+
+    #[test]
+    fn packed_2d_order_equals_the_generic_brio_order() {
+        let mut rng = SplitMix64::new(5);
+        for n in [0usize, 1, 7, 100, 70_000] {
+            let pts: Vec<[f64; 2]> = (0..n)
+                .map(|_| [rng.next_u64() as f64, (rng.next_u64() % 64) as f64])
+                .collect();
+            let generic = brio_order(&hilbert_keys_2d(&pts), 0x005e_ed2d);
+            assert_eq!(insertion_order_2d(&pts), generic);
+        }
     }
 
     #[test]

@@ -155,11 +155,54 @@ fn perturbation_order<const D: usize, const N: usize>(p: &[&[f64; D]; N]) -> [us
 /// counter-clockwise triangle `a, b, c`, `-1` if outside. Never `0` unless all four points are
 /// collinear (which cannot happen when `a, b, c` is a proper triangle) or two are equal.
 pub fn incircle_sos(a: &[f64; 2], b: &[f64; 2], c: &[f64; 2], d: &[f64; 2]) -> i8 {
-    let s = sign(incircle(a, b, c, d));
+    let s = match incircle_filtered(a, b, c, d) {
+        Some(s) => s,
+        None => sign(incircle(a, b, c, d)),
+    };
     if s != 0 {
         return s;
     }
     incircle_tie_break(&[a, b, c, d])
+}
+
+/// Shewchuk's first-stage in-circle filter, plus an exact answer for small integer coordinates:
+/// when all coordinate differences are integers below 2^26 and the permanent (the determinant
+/// with absolute values) is at most 2^53, every product and sum is an integer that `f64`
+/// represents exactly, so the computed determinant *is* the determinant. This decides integer
+/// grids, where nearly every quadruple is cocircular, without the adaptive stages.
+/// `None` when neither applies.
+#[inline]
+fn incircle_filtered(a: &[f64; 2], b: &[f64; 2], c: &[f64; 2], d: &[f64; 2]) -> Option<i8> {
+    let (adx, ady) = (a[0] - d[0], a[1] - d[1]);
+    let (bdx, bdy) = (b[0] - d[0], b[1] - d[1]);
+    let (cdx, cdy) = (c[0] - d[0], c[1] - d[1]);
+    let (bdxcdy, cdxbdy) = (bdx * cdy, cdx * bdy);
+    let alift = adx * adx + ady * ady;
+    let (cdxady, adxcdy) = (cdx * ady, adx * cdy);
+    let blift = bdx * bdx + bdy * bdy;
+    let (adxbdy, bdxady) = (adx * bdy, bdx * ady);
+    let clift = cdx * cdx + cdy * cdy;
+    let det = alift * (bdxcdy - cdxbdy) + blift * (cdxady - adxcdy) + clift * (adxbdy - bdxady);
+    let permanent = (bdxcdy.abs() + cdxbdy.abs()) * alift
+        + (cdxady.abs() + adxcdy.abs()) * blift
+        + (adxbdy.abs() + bdxady.abs()) * clift;
+    // Shewchuk's bound for this evaluation order: (10 + 96ε) ε · permanent.
+    const EPS: f64 = f64::EPSILON / 2.0;
+    const ERRBOUND_A: f64 = (10.0 + 96.0 * EPS) * EPS;
+    let bound = ERRBOUND_A * permanent;
+    if det > bound || -det > bound {
+        return Some(sign(det));
+    }
+    const LIMIT: f64 = (1u64 << 26) as f64;
+    let small_int = |x: f64| x.abs() < LIMIT && x == x.trunc();
+    let coords_int = [a, b, c, d].iter().all(|p| p[0] == p[0].trunc() && p[1] == p[1].trunc());
+    if coords_int
+        && [adx, ady, bdx, bdy, cdx, cdy].into_iter().all(small_int)
+        && permanent <= (1u64 << 53) as f64
+    {
+        return Some(sign(det));
+    }
+    None
 }
 
 /// The perturbation term of [`incircle_sos`] alone: the sign the perturbed lifting gives to four
@@ -296,6 +339,39 @@ mod tests {
                 exact_insphere(&a3, &b3, &d3, &e3, &c3)
             );
         }
+    }
+
+    #[test]
+    fn filtered_incircle_matches_exact_on_integers_and_near_ties() {
+        let mut seed = 17u64;
+        let mut next = |m: u64| {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 20) % m
+        };
+        let mut decided = 0;
+        for case in 0..20_000 {
+            // Small grids (many cocircular quadruples), then larger integers near the limits of
+            // the exact fast path, then integers offset by a half (not integral).
+            let (range, offset) = match case % 4 {
+                0 => (5, 0.0),
+                1 => (1 << 13, 0.0),
+                2 => (1 << 27, -((1u64 << 26) as f64)),
+                _ => (9, 0.5),
+            };
+            let mut p = [[0.0; 2]; 4];
+            for q in &mut p {
+                *q = [next(range) as f64 + offset, next(range) as f64 + offset];
+            }
+            let exact = exact_incircle(&p[0], &p[1], &p[2], &p[3]);
+            if let Some(s) = incircle_filtered(&p[0], &p[1], &p[2], &p[3]) {
+                assert_eq!(s, exact, "{p:?}");
+                decided += 1;
+            }
+            assert_eq!(sign(incircle(&p[0], &p[1], &p[2], &p[3])), exact, "{p:?}");
+        }
+        assert!(decided > 10_000, "{decided}");
     }
 
     #[test]
