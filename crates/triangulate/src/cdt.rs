@@ -605,6 +605,11 @@ impl ConstraintInserter {
             if lo <= hi {
                 x[k] = x[k].clamp(lo, hi);
             }
+            // A coordinate too small for the exact predicates (see `check_coordinate`) is rounded
+            // to zero, which lies in the box too: its bounds are zero or at least that large.
+            if x[k].abs() < crate::predicates::MIN_COORDINATE {
+                x[k] = 0.0;
+            }
         }
         Ok(x)
     }

@@ -303,3 +303,51 @@ fn regression_pieces_bent_into_a_loop() {
         Err(e) => assert!(matches!(e, Error::TangledConstraints { .. }), "{e}"),
     }
 }
+
+/// Fuzzer find: crossings of segments among points spread from 1e-43 to 1e42 were rounded to
+/// points with coordinates like 1e-127, below the range where the predicates are exact; an
+/// inexact in-circle test then left an unconstrained edge that was not (perturbed) Delaunay.
+/// Such coordinates are now rounded to zero.
+#[test]
+fn regression_extreme_spread_stays_delaunay() {
+    let points: Vec<[f64; 2]> = vec![
+        [1.393796574908164e42, 4.699999999999999],
+        [0.0, -1.0],
+        [0.0, 7.174648137343064e-43],
+        [1.393796574908164e42, 7.174648137343064e-43],
+        [7.174648137343064e-43, 0.30000000000000004],
+        [1.393796574908164e42, 0.1],
+        [0.0, 0.0],
+        [0.0, 7.174648137343064e-43],
+        [1.3, 7.174648137343064e-43],
+        [0.2, -8.7],
+        [0.5, 1.3],
+        [1.0, 1.4000000000000001],
+    ];
+    let segments = [
+        [6, 3],
+        [6, 5],
+        [0, 9],
+        [7, 10],
+        [2, 8],
+        [4, 11],
+        [4, 1],
+        [9, 11],
+        [9, 4],
+    ];
+    for k in 1..=segments.len() {
+        match constrained_delaunay_2d(&points, &segments[..k]) {
+            Ok(cdt) => {
+                let t = cdt.triangulation();
+                t.validate().unwrap();
+                check_pieces(&cdt, &segments[..k]);
+                for p in t.points() {
+                    for &x in p {
+                        assert!(finer_triangulate::predicates::check_coordinate(x).is_ok());
+                    }
+                }
+            }
+            Err(e) => assert!(matches!(e, Error::TangledConstraints { .. }), "{e}"),
+        }
+    }
+}
