@@ -126,6 +126,8 @@ struct Strip {
     slot_offset: u32,
     /// Per triangle slot: whether it is a final triangle.
     final_tri: Vec<bool>,
+    /// The live slots that are not final (ghosts included), increasing.
+    nonfinal: Vec<u32>,
 }
 
 /// Lexicographic split points cutting `points` into about `pieces` strips of similar size.
@@ -175,9 +177,11 @@ pub(crate) fn build_parallel(points: &[[f64; 2]], pieces: usize) -> Option<Built
     // the first strip's slot array in place.
     let storage: Vec<Storage> = input
         .iter()
-        .map(|v| Storage::with_capacity(v.len()))
+        .enumerate()
+        .map(|(j, v)| Storage::with_room(v.len(), if j == 0 { n } else { v.len() }))
         .collect();
-    let built: Vec<Option<(Built, Vec<bool>)>> = input
+    type StripBuild = Option<(Built, Vec<bool>, Vec<u32>)>;
+    let built: Vec<StripBuild> = input
         .par_iter()
         .zip(slab.par_iter())
         .zip(storage.into_par_iter())
@@ -194,14 +198,17 @@ pub(crate) fn build_parallel(points: &[[f64; 2]], pieces: usize) -> Option<Built
                         disk_within(a, b, c, lo, hi)
                     }
                 })
+                .collect::<Vec<bool>>();
+            let nonfinal = (0..m.tri.len() as u32)
+                .filter(|&t| m.tri[t as usize].v[0] != DEAD && !final_tri[t as usize])
                 .collect();
-            Some((built, final_tri))
+            Some((built, final_tri, nonfinal))
         })
         .collect();
     let mut strips = Vec::with_capacity(k);
     let (mut vertex_offset, mut slot_offset) = (0u32, 0u32);
     for (idx, b) in input.into_iter().zip(built) {
-        let (built, final_tri) = b?;
+        let (built, final_tri, nonfinal) = b?;
         let (nv, nt) = (built.mesh.pts.len() as u32, built.mesh.tri.len() as u32);
         strips.push(Strip {
             input: idx,
@@ -209,6 +216,7 @@ pub(crate) fn build_parallel(points: &[[f64; 2]], pieces: usize) -> Option<Built
             vertex_offset,
             slot_offset,
             final_tri,
+            nonfinal,
         });
         vertex_offset += nv;
         slot_offset = slot_offset.checked_add(nt)?;
@@ -227,26 +235,21 @@ fn stitch(points: &[[f64; 2]], mut strips: Vec<Strip>) -> Option<Built> {
             let m = &s.built.mesh;
             let mut seam = vec![false; m.pts.len()];
             let mut barriers = Vec::new();
-            for (t, tr) in m.tri.iter().enumerate() {
-                if tr.v[0] == DEAD {
-                    continue;
-                }
-                if !s.final_tri[t] {
-                    for &v in &tr.v {
-                        if v != GHOST {
-                            seam[v as usize] = true;
-                        }
-                    }
-                    continue;
-                }
+            for &t in &s.nonfinal {
+                let tr = &m.tri[t as usize];
                 for e in 0..3 {
-                    if !s.final_tri[tr.n[e] as usize] {
-                        let (u, w) = (tr.v[next(e)], tr.v[prev(e)]);
+                    if tr.v[e] != GHOST {
+                        seam[tr.v[e] as usize] = true;
+                    }
+                    let nb = tr.n[e];
+                    if s.final_tri[nb as usize] {
+                        let k = m.neighbor_index(nb, t);
+                        let nv = m.tri[nb as usize].v;
                         barriers.push((
-                            u + s.vertex_offset,
-                            w + s.vertex_offset,
-                            t as u32 + s.slot_offset,
-                            e as u8,
+                            nv[next(k)] + s.vertex_offset,
+                            nv[prev(k)] + s.vertex_offset,
+                            nb + s.slot_offset,
+                            k as u8,
                         ));
                     }
                 }
@@ -336,39 +339,46 @@ fn stitch(points: &[[f64; 2]], mut strips: Vec<Strip>) -> Option<Built> {
     if finals + kept.len() + 2 != 2 * vertices {
         return None;
     }
-    // Assemble the slots: strips' triangles at their offsets (non-final ones freed), the first
-    // strip's storage reused in place.
+    // Assemble the slots: the first strip's array in place, the others' appended with their
+    // ids shifted; marks are kept (the mesh's generation starts above all of them).
+    let generation = strips
+        .iter()
+        .map(|s| s.built.mesh.generation())
+        .max()
+        .unwrap_or(0);
     let total_slots: usize = strips.iter().map(|s| s.built.mesh.tri.len()).sum();
     let mut tri = std::mem::take(&mut strips[0].built.mesh.tri);
-    tri.reserve_exact(total_slots - tri.len() + kept.len());
-    {
-        let s = &strips[0];
-        tri.par_iter_mut()
-            .zip(s.final_tri.par_iter())
-            .for_each(|(t, &f)| *t = remap(t, f, &s.final_tri, 0, 0));
-    }
+    tri.reserve(total_slots - tri.len() + kept.len());
     for s in &strips[1..] {
         let (vo, so) = (s.vertex_offset, s.slot_offset);
-        tri.par_extend(
-            s.built
-                .mesh
-                .tri
-                .par_iter()
-                .zip(s.final_tri.par_iter())
-                .map(|(t, &f)| remap(t, f, &s.final_tri, vo, so)),
-        );
+        tri.par_extend(s.built.mesh.tri.par_iter().map(|t| t.shifted(vo, so)));
     }
-    // Kept seam triangles fill freed slots first.
-    let mut free = (0..tri.len() as u32).filter(|&t| tri[t as usize].v[0] == DEAD);
+    // Free the non-final slots; with the strips' own free slots they take the kept seam
+    // triangles, lowest first, and what remains is the mesh's free list.
+    let mut free = Vec::new();
+    for s in &strips {
+        let so = s.slot_offset;
+        for &t in &s.nonfinal {
+            tri[(t + so) as usize] = Tri::dead();
+            free.push(t + so);
+        }
+        free.extend(s.built.mesh.free_slots().iter().map(|&t| t + so));
+    }
+    free.sort_unstable();
     let mut slot_of = vec![NONE; sm.tri.len()];
+    let mut used = 0;
     let mut appended = tri.len() as u32;
     for &t in &kept {
-        slot_of[t as usize] = free.next().unwrap_or_else(|| {
+        slot_of[t as usize] = if used < free.len() {
+            used += 1;
+            free[used - 1]
+        } else {
             appended += 1;
             appended - 1
-        });
+        };
     }
-    drop(free);
+    free.drain(..used);
+    free.reverse();
     let global_of = |v: u32| {
         if v == GHOST {
             GHOST
@@ -378,10 +388,8 @@ fn stitch(points: &[[f64; 2]], mut strips: Vec<Strip>) -> Option<Built> {
     };
     for &t in &kept {
         let tr = sm.tri[t as usize];
-        let v = tr.v.map(global_of);
-        let nbs = tr.n.map(|nb| slot_of[nb as usize]);
+        let new = Tri::new(tr.v.map(global_of), tr.n.map(|nb| slot_of[nb as usize]));
         let slot = slot_of[t as usize] as usize;
-        let new = Tri::new(v, nbs);
         if slot < tri.len() {
             tri[slot] = new;
         } else {
@@ -393,24 +401,34 @@ fn stitch(points: &[[f64; 2]], mut strips: Vec<Strip>) -> Option<Built> {
         tri[so as usize].n[ko as usize] = gt;
         tri[gt as usize].n[ge as usize] = so;
     }
-    // Points, maps back to the input, vertex-to-triangle map.
-    let mut pts = Vec::with_capacity(n);
-    let mut to_input = Vec::with_capacity(n);
+    // Points, maps back to the input and vertex-to-triangle map: the first strip's arrays
+    // extended in place.
+    let mut pts = std::mem::take(&mut strips[0].built.mesh.pts);
+    let mut vt = std::mem::take(&mut strips[0].built.mesh.vt);
+    let mut to_input = std::mem::take(&mut strips[0].built.to_input);
+    {
+        let first = &strips[0].input;
+        to_input
+            .par_iter_mut()
+            .for_each(|i| *i = first[*i as usize]);
+    }
     let mut representative = vec![0u32; n];
-    let mut vt = Vec::with_capacity(n);
-    for s in &strips {
+    for (j, s) in strips.iter().enumerate() {
         let b = &s.built;
-        pts.extend_from_slice(&b.mesh.pts);
-        to_input.extend(b.to_input.iter().map(|&i| s.input[i as usize]));
+        if j > 0 {
+            pts.extend_from_slice(&b.mesh.pts);
+            to_input.extend(b.to_input.iter().map(|&i| s.input[i as usize]));
+            let so = s.slot_offset;
+            vt.extend(
+                b.mesh
+                    .vt
+                    .iter()
+                    .map(|&t| if t == NONE { NONE } else { t + so }),
+            );
+        }
         for (i, &r) in b.representative.iter().enumerate() {
             representative[s.input[i] as usize] = s.input[r as usize];
         }
-        vt.extend(
-            b.mesh
-                .vt
-                .iter()
-                .map(|&t| if t == NONE { NONE } else { t + s.slot_offset }),
-        );
     }
     drop(strips);
     for &t in &kept {
@@ -421,30 +439,16 @@ fn stitch(points: &[[f64; 2]], mut strips: Vec<Strip>) -> Option<Built> {
             }
         }
     }
-    let mesh = Mesh2::from_parts(pts, tri, vt);
+    let last = kept
+        .iter()
+        .map(|&t| slot_of[t as usize])
+        .find(|&s| tri[s as usize].v[2] != GHOST)?;
+    let mesh = Mesh2::from_parts(pts, tri, vt, free, generation, last);
     Some(Built {
         mesh,
         representative,
         to_input,
     })
-}
-
-/// A strip's slot moved to its global position: final triangles keep their vertices and final
-/// neighbours (others become `NONE`, set by the stitching), non-final ones are freed.
-#[inline]
-fn remap(t: &Tri, is_final: bool, final_tri: &[bool], vo: u32, so: u32) -> Tri {
-    if !is_final {
-        return Tri::dead();
-    }
-    let v = t.v.map(|v| v + vo);
-    let n = t.n.map(|nb| {
-        if final_tri[nb as usize] {
-            nb + so
-        } else {
-            NONE
-        }
-    });
-    Tri::new(v, n)
 }
 
 #[cfg(test)]

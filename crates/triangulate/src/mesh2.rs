@@ -112,12 +112,18 @@ pub(crate) struct Storage {
 impl Storage {
     /// Room for a mesh of `n` points.
     pub(crate) fn with_capacity(n: usize) -> Self {
+        Self::with_room(n, n)
+    }
+
+    /// Room for a mesh of `n` points whose slot, point, vertex-to-triangle and vertex-to-input
+    /// arrays will later be extended to `room` points.
+    pub(crate) fn with_room(n: usize, room: usize) -> Self {
         Storage {
-            tri: Vec::with_capacity(2 * n + 8),
-            pts: Vec::with_capacity(n),
-            vt: Vec::with_capacity(n),
+            tri: Vec::with_capacity(2 * room + room / 32 + 64),
+            pts: Vec::with_capacity(room),
+            vt: Vec::with_capacity(room),
             link: Vec::with_capacity(n),
-            to_input: Vec::with_capacity(n),
+            to_input: Vec::with_capacity(room),
             representative: Vec::with_capacity(n),
         }
     }
@@ -132,6 +138,21 @@ impl Tri {
             n,
             mark: 0,
             c: 0,
+        }
+    }
+
+    /// This slot with vertex ids raised by `vo` and neighbour ids by `so` (free slots and the
+    /// ghost vertex stay as they are), for moving a mesh's slots into a larger array.
+    #[inline]
+    pub(crate) fn shifted(&self, vo: u32, so: u32) -> Self {
+        if self.v[0] == DEAD {
+            return *self;
+        }
+        Tri {
+            v: self.v.map(|x| if x == GHOST { GHOST } else { x + vo }),
+            n: self.n.map(|x| x + so),
+            mark: self.mark,
+            c: self.c,
         }
     }
 
@@ -232,18 +253,18 @@ impl Mesh2 {
         m
     }
 
-    /// A mesh from finished parts: `tri` holds live slots and free slots (`[DEAD; 3]`), without
-    /// constraints and with clear marks; `vt[v]` is a live triangle incident to each vertex `v` or
-    /// `NONE`. The free list is rebuilt so slots are reused lowest first.
-    pub(crate) fn from_parts(pts: Vec<[f64; 2]>, tri: Vec<Tri>, vt: Vec<u32>) -> Self {
-        let mut free: Vec<u32> = (0..tri.len() as u32)
-            .filter(|&t| tri[t as usize].v[0] == DEAD)
-            .collect();
-        free.reverse();
+    /// A mesh from finished parts: `tri` holds live slots and the free slots listed in `free`
+    /// (`[DEAD; 3]`), without constraints, with marks no larger than `generation`; `vt[v]` is a
+    /// live triangle incident to each vertex `v` or `NONE`; `last` is a live finite triangle.
+    pub(crate) fn from_parts(
+        pts: Vec<[f64; 2]>,
+        tri: Vec<Tri>,
+        vt: Vec<u32>,
+        free: Vec<u32>,
+        generation: u32,
+        last: u32,
+    ) -> Self {
         let live = tri.len() - free.len();
-        let last = (0..tri.len() as u32)
-            .find(|&t| tri[t as usize].v[0] != DEAD && tri[t as usize].v[2] != GHOST)
-            .unwrap_or(0);
         Mesh2 {
             pts,
             tri,
@@ -253,13 +274,23 @@ impl Mesh2 {
             last,
             has_constraints: false,
             rng: 0x9e37_79b9,
-            generation: 0,
+            generation,
             stack: Vec::new(),
             cavity: Vec::new(),
             boundary: Vec::new(),
             link: Vec::new(),
             link_ghost: NONE,
         }
+    }
+
+    /// The latest cavity-search generation (every mark is at most this).
+    pub(crate) fn generation(&self) -> u32 {
+        self.generation
+    }
+
+    /// The free slots.
+    pub(crate) fn free_slots(&self) -> &[u32] {
+        &self.free
     }
 
     pub(crate) fn alloc(&mut self, v: [u32; 3]) -> u32 {

@@ -195,7 +195,9 @@ fn incircle_filtered(a: &[f64; 2], b: &[f64; 2], c: &[f64; 2], d: &[f64; 2]) -> 
     }
     const LIMIT: f64 = (1u64 << 26) as f64;
     let small_int = |x: f64| x.abs() < LIMIT && x == x.trunc();
-    let coords_int = [a, b, c, d].iter().all(|p| p[0] == p[0].trunc() && p[1] == p[1].trunc());
+    let coords_int = [a, b, c, d]
+        .iter()
+        .all(|p| p[0] == p[0].trunc() && p[1] == p[1].trunc());
     if coords_int
         && [adx, ady, bdx, bdy, cdx, cdy].into_iter().all(small_int)
         && permanent <= (1u64 << 53) as f64
