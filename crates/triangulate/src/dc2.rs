@@ -116,6 +116,10 @@ pub(crate) fn disk_within(a: &[f64; 2], b: &[f64; 2], c: &[f64; 2], lo: f64, hi:
     true
 }
 
+/// A boundary edge `u → w` of the final region (global vertex ids) with the final triangle on
+/// its left: that triangle's global slot and the edge's index in it.
+type Barrier = (u32, u32, u32, u8);
+
 /// One strip: its input indices (increasing) and its triangulation.
 struct Strip {
     /// Strip-local point index → input index.
@@ -229,7 +233,7 @@ fn stitch(points: &[[f64; 2]], mut strips: Vec<Strip>) -> Option<Built> {
     let n = points.len();
     // Seam vertices (global ids, increasing) and barriers (global directed edge u → w with the
     // final triangle on its left, that triangle's global slot and edge index).
-    let per_strip: Vec<(Vec<u32>, Vec<(u32, u32, u32, u8)>)> = strips
+    let per_strip: Vec<(Vec<u32>, Vec<Barrier>)> = strips
         .par_iter()
         .map(|s| {
             let m = &s.built.mesh;

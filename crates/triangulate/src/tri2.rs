@@ -119,10 +119,11 @@ const PARALLEL_MIN_POINTS: usize = 200_000;
 pub(crate) fn build_mesh(points: &[[f64; 2]]) -> Result<Built, Error> {
     crate::check_points(points)?;
     let threads = rayon::current_num_threads();
-    if points.len() >= PARALLEL_MIN_POINTS && threads > 1 {
-        if let Some(built) = crate::dc2::build_parallel(points, threads) {
-            return Ok(built);
-        }
+    if points.len() >= PARALLEL_MIN_POINTS
+        && threads > 1
+        && let Some(built) = crate::dc2::build_parallel(points, threads)
+    {
+        return Ok(built);
     }
     build_sequential(points)
 }
