@@ -44,8 +44,62 @@ impl SplitMix64 {
 /// Bits per axis of the 2D curve: 65 536² cells is ample for any point count we index.
 const BITS_2D: u32 = 16;
 
-/// Position on the 2D Hilbert curve of order 16 of the cell `(x, y)` (each below 2^16).
-fn hilbert_2d(mut x: u32, mut y: u32) -> u64 {
+/// Hilbert curve digits for four levels at once: entry `state << 8 | x4 << 4 | y4` (the next
+/// four bits of each coordinate, most significant first) holds the four base-4 digits in its
+/// low byte and the orientation after them in bits 8–9. The orientation is which of the
+/// curve's two reflections (swap the axes, complement both) apply to the remaining bits; they
+/// commute, so two bits describe it. Built from the bit-at-a-time recurrence of [`hilbert_2d_bits`].
+const HILBERT_TABLE: [u16; 1024] = {
+    let mut table = [0u16; 1024];
+    let mut i = 0;
+    while i < 1024 {
+        let (mut swap, mut flip) = (i >> 9 & 1 == 1, i >> 8 & 1 == 1);
+        let (x4, y4) = ((i >> 4) & 15, i & 15);
+        let mut digits = 0u16;
+        let mut level = 4;
+        while level > 0 {
+            level -= 1;
+            let (bx, by) = ((x4 >> level) & 1, (y4 >> level) & 1);
+            let (mut tx, mut ty) = if swap { (by, bx) } else { (bx, by) };
+            if flip {
+                tx ^= 1;
+                ty ^= 1;
+            }
+            digits = (digits << 2) | (((3 * tx) ^ ty) as u16);
+            if ty == 0 {
+                if tx == 1 {
+                    flip = !flip;
+                }
+                swap = !swap;
+            }
+        }
+        table[i] = digits | ((swap as u16) << 9) | ((flip as u16) << 8);
+        i += 1;
+    }
+    table
+};
+
+/// Position on the 2D Hilbert curve of order 16 of the cell `(x, y)` (each below 2^16), four
+/// levels per table look-up.
+#[inline]
+fn hilbert_2d(x: u32, y: u32) -> u64 {
+    let mut state = 0usize;
+    let mut d: u64 = 0;
+    let mut shift = BITS_2D;
+    while shift > 0 {
+        shift -= 4;
+        let cell = (((x >> shift) & 15) << 4 | ((y >> shift) & 15)) as usize;
+        let entry = HILBERT_TABLE[state << 8 | cell];
+        d = (d << 8) | u64::from(entry & 0xff);
+        state = usize::from(entry >> 8);
+    }
+    d
+}
+
+/// Position on the 2D Hilbert curve of order 16 of the cell `(x, y)`, one bit per step: the
+/// reference recurrence (the `xy2d` of the classic formulation).
+#[cfg_attr(not(test), allow(dead_code))]
+fn hilbert_2d_bits(mut x: u32, mut y: u32) -> u64 {
     let mut d: u64 = 0;
     let mut s: u32 = 1 << (BITS_2D - 1);
     while s > 0 {
@@ -248,6 +302,24 @@ mod tests {
             let dx = w[0].1.abs_diff(w[1].1);
             let dy = w[0].2.abs_diff(w[1].2);
             assert_eq!(dx + dy, 1, "{w:?}");
+        }
+    }
+
+    #[test]
+    fn table_hilbert_equals_the_bitwise_recurrence() {
+        let mut rng = SplitMix64::new(9);
+        for _ in 0..100_000 {
+            let (x, y) = (rng.below(1 << 16) as u32, rng.below(1 << 16) as u32);
+            assert_eq!(hilbert_2d(x, y), hilbert_2d_bits(x, y), "{x} {y}");
+        }
+        for (x, y) in [
+            (0, 0),
+            (65535, 0),
+            (0, 65535),
+            (65535, 65535),
+            (12345, 54321),
+        ] {
+            assert_eq!(hilbert_2d(x, y), hilbert_2d_bits(x, y));
         }
     }
 
