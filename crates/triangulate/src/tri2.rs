@@ -200,6 +200,26 @@ fn degeneracy_error(points: &[[f64; 2]]) -> Error {
     }
 }
 
+/// Compact triangle ids from per-block masks of finite slots (see `Triangulation2::from_built`).
+struct CompactIds<'a> {
+    masks: &'a [u64],
+    before: &'a [u32],
+}
+
+impl CompactIds<'_> {
+    /// The compact id of slot `u`, or [`NO_NEIGHBOR`] if it is not a finite triangle.
+    #[inline]
+    fn get(&self, u: u32) -> u32 {
+        let (b, i) = ((u >> 6) as usize, u & 63);
+        let m = self.masks[b];
+        if m >> i & 1 == 0 {
+            NO_NEIGHBOR
+        } else {
+            self.before[b] + (m & ((1u64 << i) - 1)).count_ones()
+        }
+    }
+}
+
 /// Whether a slot holds a live finite triangle.
 #[inline]
 fn is_finite_slot(t: &Tri) -> bool {
@@ -237,33 +257,33 @@ impl Triangulation2 {
         } = built;
         let (pts, tri, vt) = mesh.into_parts();
         let slots = tri.len();
-        // Slot chunks, each with its number of finite triangles and first compact index.
-        let chunk = slots.div_ceil(64).max(1024);
-        let counts: Vec<usize> = tri
-            .par_chunks(chunk)
-            .map(|c| c.iter().filter(|t| is_finite_slot(t)).count())
+        // Compact ids without a per-slot map: a bit mask of the finite slots of each block of 64
+        // and the number of finite slots before each block (small enough to stay in cache).
+        let masks: Vec<u64> = tri
+            .par_chunks(64)
+            .map(|c| {
+                c.iter()
+                    .enumerate()
+                    .fold(0u64, |m, (i, t)| m | (u64::from(is_finite_slot(t)) << i))
+            })
             .collect();
-        let nt: usize = counts.iter().sum();
-        let mut compact = vec![NO_NEIGHBOR; slots];
-        let mut first = Vec::with_capacity(counts.len());
+        let mut before = Vec::with_capacity(masks.len());
         let mut acc = 0u32;
-        for &c in &counts {
-            first.push(acc);
-            acc += c as u32;
+        for m in &masks {
+            before.push(acc);
+            acc += m.count_ones();
         }
-        compact
-            .par_chunks_mut(chunk)
-            .zip(tri.par_chunks(chunk))
-            .zip(first.par_iter())
-            .for_each(|((out, slots), &start)| {
-                let mut next_id = start;
-                for (o, t) in out.iter_mut().zip(slots) {
-                    if is_finite_slot(t) {
-                        *o = next_id;
-                        next_id += 1;
-                    }
-                }
-            });
+        let nt = acc as usize;
+        let compact = CompactIds {
+            masks: &masks,
+            before: &before,
+        };
+        // Slot chunks (whole blocks) and their finite-triangle counts, for the parallel fill.
+        let chunk = (slots.div_ceil(64 * 64) * 64).max(1024);
+        let counts: Vec<usize> = masks
+            .chunks(chunk / 64)
+            .map(|c| c.iter().map(|m| m.count_ones() as usize).sum())
+            .collect();
         let mut triangles = vec![[0u32; 3]; nt];
         let mut neighbors = vec![[0u32; 3]; nt];
         let mut constrained = vec![0u8; nt];
@@ -293,7 +313,7 @@ impl Triangulation2 {
                         .zip(finite)
                     {
                         *t = s.v.map(|v| to_input[v as usize]);
-                        *n = s.n.map(|u| compact[u as usize]);
+                        *n = s.n.map(|u| compact.get(u));
                         *c = s.c;
                     }
                 });
@@ -326,14 +346,13 @@ impl Triangulation2 {
                 if t == NONE {
                     NO_NEIGHBOR
                 } else if tri[t as usize].v[2] == GHOST {
-                    compact[tri[t as usize].n[2] as usize]
+                    compact.get(tri[t as usize].n[2])
                 } else {
-                    compact[t as usize]
+                    compact.get(t)
                 }
             })
             .collect();
         drop(tri);
-        drop(compact);
         drop(vt);
         let n = pts.len();
         let mut points = vec![[0.0; 2]; n];
