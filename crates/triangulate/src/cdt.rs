@@ -15,7 +15,7 @@
 //! stay on it even where its piece is bent. Repeated segments share their first occurrence's
 //! pieces.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 
 use crate::mesh2::{Mesh2, NONE, next, prev, strictly_between};
 use crate::predicates::orient2d;
@@ -122,7 +122,7 @@ pub(crate) fn constrain(
     }
     let mut inserter = ConstraintInserter {
         mesh,
-        owners: BTreeMap::new(),
+        owners: HashMap::new(),
         pieces: Vec::with_capacity(segments.len()),
         crossings: Vec::new(),
         steiner_owners: BTreeMap::new(),
@@ -131,7 +131,8 @@ pub(crate) fn constrain(
         last_crossing: NONE,
         tangled: false,
     };
-    let mut first_occurrence: BTreeMap<(u32, u32), usize> = BTreeMap::new();
+    // Looked up only, never iterated, so a hash map cannot make the result depend on its order.
+    let mut first_occurrence: HashMap<(u32, u32), usize> = HashMap::new();
     let mut repeats = Vec::new();
     for (index, s) in segments.iter().enumerate() {
         let a = to_internal[representative[s[0] as usize] as usize];
@@ -148,11 +149,11 @@ pub(crate) fn constrain(
         inserter.inputs.push([a, b]);
         // A repeated segment shares the pieces of its first occurrence.
         match first_occurrence.entry(key(a, b)) {
-            std::collections::btree_map::Entry::Occupied(e) => {
+            std::collections::hash_map::Entry::Occupied(e) => {
                 repeats.push((index, *e.get()));
                 continue;
             }
-            std::collections::btree_map::Entry::Vacant(e) => {
+            std::collections::hash_map::Entry::Vacant(e) => {
                 e.insert(index);
             }
         }
@@ -225,7 +226,7 @@ pub(crate) struct ConstraintInserter {
     pub(crate) mesh: Mesh2,
     /// Which input segments own each constrained edge (an edge can be owned by several when
     /// segments overlap).
-    owners: BTreeMap<(u32, u32), Vec<u32>>,
+    owners: HashMap<(u32, u32), Owners>,
     pieces: Vec<Vec<u32>>,
     crossings: Vec<Crossing>,
     /// Vertices at crossings (new, or existing ones a rounded crossing fell on), with the input
@@ -238,6 +239,36 @@ pub(crate) struct ConstraintInserter {
     last_crossing: u32,
     /// Set when a piece would have looped back through its own segment's chain.
     tangled: bool,
+}
+
+/// The input segments owning one constrained edge, in the order they claimed it: usually one,
+/// so the first is stored inline and only further owners allocate.
+#[derive(Debug, Clone, Default)]
+struct Owners {
+    first: Option<u32>,
+    rest: Vec<u32>,
+}
+
+impl Owners {
+    fn contains(&self, o: u32) -> bool {
+        self.first == Some(o) || self.rest.contains(&o)
+    }
+
+    fn push(&mut self, o: u32) {
+        if self.first.is_none() {
+            self.first = Some(o);
+        } else {
+            self.rest.push(o);
+        }
+    }
+
+    fn iter(&self) -> impl Iterator<Item = u32> + '_ {
+        self.first.into_iter().chain(self.rest.iter().copied())
+    }
+
+    fn to_vec(&self) -> Vec<u32> {
+        self.iter().collect()
+    }
 }
 
 /// What the walk along a segment found first.
@@ -294,7 +325,11 @@ impl ConstraintInserter {
                     self.constrain(owner, a, v);
                 }
                 Obstruction::Constraint(u, w) => {
-                    let others = self.owners.get(&key(u, w)).cloned().unwrap_or_default();
+                    let others = self
+                        .owners
+                        .get(&key(u, w))
+                        .map(Owners::to_vec)
+                        .unwrap_or_default();
                     let genuine = others.iter().any(|&o| {
                         o != owner
                             && self.inputs_cross(owner, o)
@@ -525,7 +560,7 @@ impl ConstraintInserter {
     fn constrain(&mut self, owner: u32, a: u32, b: u32) {
         self.mesh.mark_constrained(a, b);
         let owners = self.owners.entry(key(a, b)).or_default();
-        if !owners.contains(&owner) {
+        if !owners.contains(owner) {
             owners.push(owner);
         }
     }
@@ -564,12 +599,15 @@ impl ConstraintInserter {
                     for y in x + 1..ends.len() {
                         let (p, q) = (ends[x], ends[y]);
                         if let Some(owners) = self.owners.remove(&key(p, q)) {
-                            for &o in &owners {
+                            for o in owners.iter() {
                                 self.split_piece(o, p, q, i);
                                 self.pass_through(o, i);
                             }
                             for half in [key(p, i), key(i, q)] {
-                                self.owners.entry(half).or_default().extend(&owners);
+                                let entry = self.owners.entry(half).or_default();
+                                for o in owners.iter() {
+                                    entry.push(o);
+                                }
                             }
                         }
                     }

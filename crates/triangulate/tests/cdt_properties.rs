@@ -351,3 +351,20 @@ fn regression_extreme_spread_stays_delaunay() {
         }
     }
 }
+
+#[test]
+fn same_input_same_output() {
+    // Crossing segments over random points: the result (arrays, pieces, crossings) must not
+    // depend on anything but the input, such as hash-map seeds.
+    let points = common::uniform_2d(400, 5);
+    let segments: Vec<[u32; 2]> = (0..60u32).map(|i| [i, 399 - i]).collect();
+    let a = constrained_delaunay_2d(&points, &segments).unwrap();
+    let b = constrained_delaunay_2d(&points, &segments).unwrap();
+    assert!(!a.crossings().is_empty());
+    assert_eq!(a.triangulation().triangles(), b.triangulation().triangles());
+    assert_eq!(a.triangulation().points(), b.triangulation().points());
+    assert_eq!(a.crossings(), b.crossings());
+    for i in 0..segments.len() {
+        assert_eq!(a.pieces(i), b.pieces(i));
+    }
+}
