@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use finer_pathclass::paths::load_paths;
-use finer_pathclass::{Classifier, ClassesReport};
+use finer_pathclass::{ClassesReport, Classifier};
 
 use crate::CliError;
 use crate::context::Context;
@@ -29,15 +29,15 @@ pub struct ClassifyArgs {
 /// Runs `finer classify`.
 pub fn run(args: &ClassifyArgs) -> Result<ExitCode, CliError> {
     let ctx = Context::load(&args.scene, args.resolution)?;
-    let paths = load_paths(&args.paths, ctx.robot.dof()).map_err(|e| CliError::input(e.to_string()))?;
+    let paths =
+        load_paths(&args.paths, ctx.robot.dof()).map_err(|e| CliError::input(e.to_string()))?;
     let classifier = Classifier::new(&ctx.cover, &ctx.robot);
     let waypoints: Vec<Vec<Vec<f64>>> = paths.iter().map(|p| p.waypoints.clone()).collect();
     let results = classifier.classify_all(&waypoints);
     let mut named = Vec::with_capacity(paths.len());
     for (p, r) in paths.iter().zip(results) {
-        let class = r.map_err(|e| {
-            CliError::in_file(&args.paths, format!("path \"{}\": {e}", p.name))
-        })?;
+        let class =
+            r.map_err(|e| CliError::in_file(&args.paths, format!("path \"{}\": {e}", p.name)))?;
         named.push((p.name.clone(), class));
     }
     let report = ClassesReport::new(&classifier, &named);

@@ -27,8 +27,13 @@ impl Context {
     pub fn load(path: &Path, resolution: Option<f64>) -> Result<Context, CliError> {
         let scene = load_scene(path)?;
         let robot = match &scene.robot {
-            Some(value) => robot_from_value(value, scene.dim(), path.parent(), &TopologyOptions::default())
-                .map_err(|e| CliError::in_file(path, format!("robot: {e}")))?,
+            Some(value) => robot_from_value(
+                value,
+                scene.dim(),
+                path.parent(),
+                &TopologyOptions::default(),
+            )
+            .map_err(|e| CliError::in_file(path, format!("robot: {e}")))?,
             None => point_robot(scene.dim()).map_err(|e| CliError::in_file(path, e))?,
         };
         let cover = cover_of(path, &scene, resolution)?;
@@ -43,13 +48,22 @@ impl Context {
     /// The query named `name`, or the scene's first query.
     pub fn query(&self, name: Option<&str>) -> Result<&Query, CliError> {
         match name {
-            Some(n) => self.scene.queries.iter().find(|q| q.name == n).ok_or_else(|| {
-                let names: Vec<&str> = self.scene.queries.iter().map(|q| q.name.as_str()).collect();
-                CliError::in_file(
-                    &self.path,
-                    format!("no query named \"{n}\" (the scene has: {})", names.join(", ")),
-                )
-            }),
+            Some(n) => self
+                .scene
+                .queries
+                .iter()
+                .find(|q| q.name == n)
+                .ok_or_else(|| {
+                    let names: Vec<&str> =
+                        self.scene.queries.iter().map(|q| q.name.as_str()).collect();
+                    CliError::in_file(
+                        &self.path,
+                        format!(
+                            "no query named \"{n}\" (the scene has: {})",
+                            names.join(", ")
+                        ),
+                    )
+                }),
             None => self
                 .scene
                 .queries

@@ -4,11 +4,13 @@
 //! one line on stderr naming the file, the object and the problem, with exit code 2 (bad input or
 //! usage); a negative answer (no path exists) is exit code 1.
 
+mod classes;
 mod classify;
 mod context;
 mod decompose;
 mod demo;
 mod error;
+mod exists;
 mod output;
 mod robot;
 
@@ -28,21 +30,28 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// The k shortest paths in distinct classes between a query's start and goal.
+    Classes(classes::ClassesArgs),
     /// The class and homotopy class of every path in a finer-paths/1 file (finer-classes/1 JSON).
     Classify(classify::ClassifyArgs),
     /// Decompose the bundled scenes and write pictures and a summary into ./finer-demo/.
     Demo(demo::DemoArgs),
     /// The joint cover of a scene: regions, portals, S_W and G_A (finer-decomposition/1 JSON).
     Decompose(decompose::DecomposeArgs),
+    /// Whether the robot can get from a query's start to its goal (exit 1 and a certificate
+    /// when it cannot).
+    Exists(exists::ExistsArgs),
     /// Key points, bonds and chains (S_B) of a robot: a .urdf, *.robot.json or *.scene.json file.
     Robot(robot::RobotArgs),
 }
 
 fn run(cli: Cli) -> Result<ExitCode, CliError> {
     match cli.command {
+        Command::Classes(args) => classes::run(&args),
         Command::Classify(args) => classify::run(&args),
         Command::Demo(args) => demo::run(&args),
         Command::Decompose(args) => decompose::run(&args),
+        Command::Exists(args) => exists::run(&args),
         Command::Robot(args) => robot::run(&args),
     }
 }

@@ -294,7 +294,13 @@ pub fn smith_normal_form(a: Vec<Vec<BigInt>>, n: usize) -> (Vec<BigInt>, Vec<Vec
     let mut v: Vec<Vec<BigInt>> = (0..n)
         .map(|i| {
             (0..n)
-                .map(|j| if i == j { BigInt::one() } else { BigInt::zero() })
+                .map(|j| {
+                    if i == j {
+                        BigInt::one()
+                    } else {
+                        BigInt::zero()
+                    }
+                })
                 .collect()
         })
         .collect();
@@ -308,16 +314,17 @@ pub fn smith_normal_form(a: Vec<Vec<BigInt>>, n: usize) -> (Vec<BigInt>, Vec<Vec
         }
     };
     // col_j -= q * col_i (on a and v)
-    let sub_col = |a: &mut Vec<Vec<BigInt>>, v: &mut Vec<Vec<BigInt>>, j: usize, i: usize, q: &BigInt| {
-        for row in a.iter_mut() {
-            let t = &row[i] * q;
-            row[j] -= t;
-        }
-        for row in v.iter_mut() {
-            let t = &row[i] * q;
-            row[j] -= t;
-        }
-    };
+    let sub_col =
+        |a: &mut Vec<Vec<BigInt>>, v: &mut Vec<Vec<BigInt>>, j: usize, i: usize, q: &BigInt| {
+            for row in a.iter_mut() {
+                let t = &row[i] * q;
+                row[j] -= t;
+            }
+            for row in v.iter_mut() {
+                let t = &row[i] * q;
+                row[j] -= t;
+            }
+        };
     while rank < m.min(n) {
         // Pivot: the smallest nonzero |entry| in the remaining submatrix.
         let mut pivot: Option<(usize, usize)> = None;
@@ -458,12 +465,27 @@ mod tests {
         let t = q.key(&[crossing(1, true), crossing(1, false)]);
         assert_eq!(t, q.key(&[]));
         // Loops 1·2⁻¹·2·1⁻¹ reduce to nothing.
-        let z = q.key(&[crossing(1, true), crossing(2, false), crossing(2, true), crossing(1, false)]);
+        let z = q.key(&[
+            crossing(1, true),
+            crossing(2, false),
+            crossing(2, true),
+            crossing(1, false),
+        ]);
         assert_eq!(z, q.key(&[]));
         // H1 sees the abelianization: (1 2⁻¹)(2 1⁻¹) is 0, and a·b vs b·a agree in H1 only if
         // they commute there — they do.
-        let ab = q.key(&[crossing(1, true), crossing(2, false), crossing(0, true), crossing(2, false)]);
-        let ba = q.key(&[crossing(0, true), crossing(2, false), crossing(1, true), crossing(2, false)]);
+        let ab = q.key(&[
+            crossing(1, true),
+            crossing(2, false),
+            crossing(0, true),
+            crossing(2, false),
+        ]);
+        let ba = q.key(&[
+            crossing(0, true),
+            crossing(2, false),
+            crossing(1, true),
+            crossing(2, false),
+        ]);
         assert_eq!(ab.h1, ba.h1);
         assert_ne!(ab.pi1, ba.pi1);
     }
@@ -479,7 +501,11 @@ mod tests {
                 [RegionId(1), RegionId(2)],
                 [RegionId(0), RegionId(2)],
             ],
-            cells: vec![vec![crossing(0, true), crossing(1, true), crossing(2, false)]],
+            cells: vec![vec![
+                crossing(0, true),
+                crossing(1, true),
+                crossing(2, false),
+            ]],
         };
         let q = HomotopyQuotient::new(&complex);
         assert_eq!(q.generator_count(), 1);

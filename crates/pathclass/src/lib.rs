@@ -15,6 +15,9 @@
 //! * [`Classifier`]: all of it for one cover and robot, over many paths in parallel.
 #![deny(missing_docs)]
 
+pub mod draw;
+pub mod enumerate;
+pub mod exists;
 pub mod homotopy;
 pub mod paths;
 pub mod report;
@@ -26,6 +29,8 @@ use finer_jointcover::scene::ObstacleId;
 use finer_robot_topology::{Robot, RobotModel};
 use rayon::prelude::*;
 
+pub use enumerate::{ClassPath, EnumerateOptions, enumerate_classes};
+pub use exists::{CutPortal, Existence, path_may_exist};
 pub use homotopy::{HomotopyKey, HomotopyQuotient};
 pub use report::{ClassEntry, ClassesReport, PathEntry};
 pub use state::{ChainWalk, State, StateComputer};
@@ -155,7 +160,10 @@ impl<'a> Classifier<'a> {
 
     /// Whether the robot's configuration is just a position (point or disc).
     pub fn is_point_like(&self) -> bool {
-        matches!(self.robot.model(), RobotModel::Point | RobotModel::Disc { .. })
+        matches!(
+            self.robot.model(),
+            RobotModel::Point | RobotModel::Disc { .. }
+        )
     }
 
     /// The word of a path through configurations `waypoints`.

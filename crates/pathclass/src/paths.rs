@@ -75,12 +75,20 @@ pub fn parse_paths(text: &str, file: &str, dof: usize) -> Result<Vec<NamedPath>,
         file: file.to_string(),
         line: e.line(),
         column: e.column(),
-        message: e.to_string().split(" at line ").next().unwrap_or("").to_string(),
+        message: e
+            .to_string()
+            .split(" at line ")
+            .next()
+            .unwrap_or("")
+            .to_string(),
     })?;
     if parsed.format != "finer-paths/1" {
         return Err(PathsError::File {
             file: file.to_string(),
-            message: format!("format is \"{}\", expected \"finer-paths/1\"", parsed.format),
+            message: format!(
+                "format is \"{}\", expected \"finer-paths/1\"",
+                parsed.format
+            ),
         });
     }
     let mut names = std::collections::BTreeSet::new();
@@ -134,17 +142,41 @@ mod tests {
         let p = parse_paths(ok, "x.paths.json", 2).unwrap();
         assert_eq!(p[0].waypoints, vec![vec![0.0, 1.0], vec![2.0, 3.0]]);
         let e = parse_paths(ok, "x.paths.json", 3).unwrap_err();
-        assert!(e.to_string().contains("path \"a\": waypoint 0 has 2 numbers"), "{e}");
-        let e = parse_paths(r#"{"format": "finer-paths/1", "paths": [{"name": "a", "waypoint": []}]}"#, "f", 2)
-            .unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("path \"a\": waypoint 0 has 2 numbers"),
+            "{e}"
+        );
+        let e = parse_paths(
+            r#"{"format": "finer-paths/1", "paths": [{"name": "a", "waypoint": []}]}"#,
+            "f",
+            2,
+        )
+        .unwrap_err();
         assert!(matches!(e, PathsError::Json { line: 1, .. }), "{e}");
         let e = parse_paths("{\n  \"format\": 3\n}", "f", 2).unwrap_err();
         assert!(matches!(e, PathsError::Json { line: 2, .. }), "{e}");
         let dup = r#"{"format": "finer-paths/1", "paths": [{"name": "a", "waypoints": [[0, 1]]}, {"name": "a", "waypoints": [[0, 1]]}]}"#;
-        assert!(parse_paths(dup, "f", 2).unwrap_err().to_string().contains("earlier path"));
-        let inf = r#"{"format": "finer-paths/1", "paths": [{"name": "a", "waypoints": [[0, 1e999]]}]}"#;
-        assert!(parse_paths(inf, "f", 2).unwrap_err().to_string().contains("non-finite"));
+        assert!(
+            parse_paths(dup, "f", 2)
+                .unwrap_err()
+                .to_string()
+                .contains("earlier path")
+        );
+        let inf =
+            r#"{"format": "finer-paths/1", "paths": [{"name": "a", "waypoints": [[0, 1e999]]}]}"#;
+        assert!(
+            parse_paths(inf, "f", 2)
+                .unwrap_err()
+                .to_string()
+                .contains("non-finite")
+        );
         let fmt = r#"{"format": "finer-paths/2", "paths": []}"#;
-        assert!(parse_paths(fmt, "f", 2).unwrap_err().to_string().contains("expected"));
+        assert!(
+            parse_paths(fmt, "f", 2)
+                .unwrap_err()
+                .to_string()
+                .contains("expected")
+        );
     }
 }

@@ -95,7 +95,8 @@ impl PathWord {
     /// state (root region, then each chain's walk) and per crossing for a chain robot.
     pub fn render(&self, cover: &JointCover) -> Vec<String> {
         let label = |r: RegionId| cover.regions[r.0 as usize].label.to_string();
-        let crossing = |c: &Crossing| format!("p{}{}", c.portal.0, if c.forward { "+" } else { "-" });
+        let crossing =
+            |c: &Crossing| format!("p{}{}", c.portal.0, if c.forward { "+" } else { "-" });
         let mut out = Vec::new();
         for (i, s) in self.states.iter().enumerate() {
             if s.chains.is_empty() {
@@ -190,7 +191,11 @@ pub fn point_path_word(
             .trace_into(&seg[0], &seg[1], hint, steps)
             .map_err(|e| ClassError::Waypoint {
                 // The trace fails only for a bad end point: name the one that is bad.
-                index: if cover.locate(&seg[0], hint).is_ok() { i + 1 } else { i },
+                index: if cover.locate(&seg[0], hint).is_ok() {
+                    i + 1
+                } else {
+                    i
+                },
                 problem: e.to_string(),
             })?;
         hint = end.cell;
@@ -262,14 +267,13 @@ fn follow(
     depth: u32,
     word: &mut PathWord,
 ) -> Result<(), ClassError> {
-    let moved = a
-        .2
-        .iter()
-        .zip(&b.2)
-        .map(|(x, y)| {
-            ((x[0] - y[0]).powi(2) + (x[1] - y[1]).powi(2) + (x[2] - y[2]).powi(2)).sqrt()
-        })
-        .fold(0.0, f64::max);
+    let moved =
+        a.2.iter()
+            .zip(&b.2)
+            .map(|(x, y)| {
+                ((x[0] - y[0]).powi(2) + (x[1] - y[1]).powi(2) + (x[2] - y[2]).powi(2)).sqrt()
+            })
+            .fold(0.0, f64::max);
     let parts_changed = usize::from(a.1.root != b.1.root)
         + a.1
             .chains
