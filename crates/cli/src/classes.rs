@@ -82,12 +82,26 @@ pub fn clearance_radius(ctx: &Context) -> f64 {
     }
 }
 
+/// The classes of one query.
+pub struct QueryClasses {
+    /// The query's name.
+    pub name: String,
+    /// Its start and goal (workspace points of the root key point).
+    pub start: Vec<f64>,
+    /// The goal.
+    pub goal: Vec<f64>,
+    /// The classes, shortest first.
+    pub classes: Vec<ClassPath>,
+    /// How many homotopy classes they fall into.
+    pub homotopy_classes: usize,
+}
+
 /// Enumerates classes for a query of a loaded context.
 pub fn classes_for(
     ctx: &Context,
     query: Option<&str>,
     options: &EnumerateOptions,
-) -> Result<(String, Vec<f64>, Vec<f64>, Vec<ClassPath>, usize), CliError> {
+) -> Result<QueryClasses, CliError> {
     let q = ctx.query(query)?;
     ctx.check_query(q)?;
     let start = root_position(ctx, &q.start)?;
@@ -98,8 +112,13 @@ pub fn classes_for(
     let mut h: Vec<&str> = classes.iter().map(|c| c.homotopy_string.as_str()).collect();
     h.sort_unstable();
     h.dedup();
-    let count = h.len();
-    Ok((q.name.clone(), start, goal, classes, count))
+    Ok(QueryClasses {
+        name: q.name.clone(),
+        start,
+        goal,
+        homotopy_classes: h.len(),
+        classes,
+    })
 }
 
 /// Runs `finer classes`.
@@ -111,8 +130,13 @@ pub fn run(args: &ClassesArgs) -> Result<ExitCode, CliError> {
         radius: clearance_radius(&ctx),
         ..EnumerateOptions::default()
     };
-    let (name, start, goal, classes, homotopy_classes) =
-        classes_for(&ctx, args.query.as_deref(), &options)?;
+    let QueryClasses {
+        name,
+        start,
+        goal,
+        classes,
+        homotopy_classes,
+    } = classes_for(&ctx, args.query.as_deref(), &options)?;
     if let Some(svg_path) = &args.svg {
         let drawn = drawn_paths(&classes);
         let title = format!(
