@@ -26,6 +26,15 @@ impl Context {
     /// Loads `path`, its robot and its cover at `resolution` (or the default).
     pub fn load(path: &Path, resolution: Option<f64>) -> Result<Context, CliError> {
         let scene = load_scene(path)?;
+        Context::from_scene(path, scene, resolution)
+    }
+
+    /// A context for a scene already loaded (`path` names it in messages and locates a URDF).
+    pub fn from_scene(
+        path: &Path,
+        scene: Scene,
+        resolution: Option<f64>,
+    ) -> Result<Context, CliError> {
         let robot = match &scene.robot {
             Some(value) => robot_from_value(
                 value,

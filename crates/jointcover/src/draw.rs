@@ -373,6 +373,11 @@ pub fn svg(scene: &Scene, cover: &JointCover, title: &str) -> Option<String> {
 /// The binary glTF (`.glb`) picture of a 3D cover: obstacles, the boundary of every region
 /// coloured by its label (translucent), and portals. `None` for a 2D cover.
 pub fn glb(cover: &JointCover) -> Option<Vec<u8>> {
+    glb_with_paths(cover, &[])
+}
+
+/// [`glb`] with polylines drawn over the cover (as glTF line strips), each in its colour.
+pub fn glb_with_paths(cover: &JointCover, paths: &[(Vec<[f64; 3]>, Rgb)]) -> Option<Vec<u8>> {
     if cover.dim() != 3 {
         return None;
     }
@@ -415,12 +420,16 @@ pub fn glb(cover: &JointCover) -> Option<Vec<u8>> {
     for (r, faces) in cover.regions.iter().zip(region_faces) {
         groups.push((label_color(&r.label), 0.25, faces));
     }
-    Some(write_glb(&mesh.points, &groups))
+    Some(write_glb(&mesh.points, &groups, paths))
 }
 
 /// A minimal glTF 2.0 binary: one buffer with the positions and one index range per group,
 /// one mesh with a primitive per group, each with its own material.
-fn write_glb(points: &[[f64; 3]], groups: &[(Rgb, f64, Vec<[u32; 3]>)]) -> Vec<u8> {
+fn write_glb(
+    points: &[[f64; 3]],
+    groups: &[(Rgb, f64, Vec<[u32; 3]>)],
+    paths: &[(Vec<[f64; 3]>, Rgb)],
+) -> Vec<u8> {
     let mut bin: Vec<u8> = Vec::new();
     let mut lo = [f32::INFINITY; 3];
     let mut hi = [f32::NEG_INFINITY; 3];
@@ -473,6 +482,44 @@ fn write_glb(points: &[[f64; 3]], groups: &[(Rgb, f64, Vec<[u32; 3]>)]) -> Vec<u
         primitives.push(serde_json::json!({
             "attributes": { "POSITION": 0 }, "indices": accessors.len() - 1,
             "material": materials.len() - 1, "mode": 4
+        }));
+    }
+    // Paths: their own positions, one line-strip primitive each.
+    for (pts, color) in paths {
+        if pts.len() < 2 {
+            continue;
+        }
+        let offset = bin.len();
+        let mut plo = [f32::INFINITY; 3];
+        let mut phi = [f32::NEG_INFINITY; 3];
+        for p in pts {
+            for k in 0..3 {
+                let x = p[k] as f32;
+                plo[k] = plo[k].min(x);
+                phi[k] = phi[k].max(x);
+                bin.extend_from_slice(&x.to_le_bytes());
+            }
+        }
+        views.push(serde_json::json!({
+            "buffer": 0, "byteOffset": offset, "byteLength": bin.len() - offset, "target": 34962
+        }));
+        accessors.push(serde_json::json!({
+            "bufferView": views.len() - 1, "componentType": 5126, "count": pts.len(),
+            "type": "VEC3", "min": plo, "max": phi
+        }));
+        let rgba = [
+            f64::from(color.0) / 255.0,
+            f64::from(color.1) / 255.0,
+            f64::from(color.2) / 255.0,
+            1.0,
+        ];
+        materials.push(serde_json::json!({
+            "pbrMetallicRoughness": { "baseColorFactor": rgba, "metallicFactor": 0.0, "roughnessFactor": 1.0 },
+            "emissiveFactor": [rgba[0], rgba[1], rgba[2]]
+        }));
+        primitives.push(serde_json::json!({
+            "attributes": { "POSITION": accessors.len() - 1 },
+            "material": materials.len() - 1, "mode": 3
         }));
     }
     while !bin.len().is_multiple_of(4) {

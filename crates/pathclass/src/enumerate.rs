@@ -420,10 +420,14 @@ pub fn enumerate_classes(
         *ok = *ok && usable(p.regions[0]) && usable(p.regions[1]);
     }
     let graph = PortalGraph::new(cover, pad(start), pad(goal), rs, rg, &passable);
+    // Graph lengths only approximate realised lengths, so look at more candidates than asked
+    // for and keep the shortest realised ones.
     let limit = if options.distinct_homotopy {
         options.max_candidates.max(options.k)
     } else {
-        options.k
+        (3 * options.k)
+            .max(options.k + 5)
+            .min(options.max_candidates.max(options.k))
     };
     let mut out: Vec<ClassPath> = Vec::new();
     let mut seen_homotopy = Vec::new();
@@ -461,11 +465,12 @@ pub fn enumerate_classes(
             waypoints,
             length,
         });
-        if out.len() >= options.k {
+        if options.distinct_homotopy && out.len() >= options.k {
             break;
         }
     }
     out.sort_by(|a, b| a.length.total_cmp(&b.length).then(a.class.cmp(&b.class)));
+    out.truncate(options.k);
     Ok(out)
 }
 
