@@ -165,11 +165,12 @@ mod tests {
         );
         let inf =
             r#"{"format": "finer-paths/1", "paths": [{"name": "a", "waypoints": [[0, 1e999]]}]}"#;
+        // serde_json refuses numbers beyond f64 while parsing, with the position.
+        let e = parse_paths(inf, "f", 2).unwrap_err();
         assert!(
-            parse_paths(inf, "f", 2)
-                .unwrap_err()
-                .to_string()
-                .contains("non-finite")
+            matches!(&e, PathsError::Json { line: 1, .. })
+                && e.to_string().contains("out of range"),
+            "{e}"
         );
         let fmt = r#"{"format": "finer-paths/2", "paths": []}"#;
         assert!(
