@@ -223,13 +223,25 @@ pub(crate) fn assemble(
     }
 }
 
+/// The direction along which regions (and portals) sharing a key are ordered. Not an axis:
+/// scenes are often symmetric about axis-parallel lines (the corners of a room, a box centred
+/// in it), and two regions mirrored about such a line have centroids whose x (or y) coordinates
+/// differ only by sampling noise, so ordering by x first would swap their indices when `h`
+/// changes or an obstacle moves slightly. Along this generic direction mirrored regions are
+/// far apart; ties are broken lexicographically.
+const ORDER_DIRECTION: [f64; 3] = [1.0, 0.618_033_988_749_895, 0.381_966_011_250_105];
+
 fn lex(a: &[f64; 3], b: &[f64; 3]) -> std::cmp::Ordering {
-    a[0].total_cmp(&b[0])
+    let along = |p: &[f64; 3]| (0..3).map(|k| p[k] * ORDER_DIRECTION[k]).sum::<f64>();
+    along(a)
+        .total_cmp(&along(b))
+        .then(a[0].total_cmp(&b[0]))
         .then(a[1].total_cmp(&b[1]))
         .then(a[2].total_cmp(&b[2]))
 }
 
-/// Orders regions by adjacency set, then by centroid, and numbers them.
+/// Orders regions by adjacency set, then by centroid (see [`ORDER_DIRECTION`]), and numbers
+/// them.
 fn order_regions(
     mesh: &CellMesh,
     table: &SetTable,
@@ -411,9 +423,11 @@ fn face_components(mesh: &CellMesh, faces: &[(u32, u8)]) -> Vec<Vec<(u32, u8)>> 
     // Key: a vertex (2D) or an edge (3D) -> first face having it.
     let mut first: BTreeMap<(u32, u32), usize> = BTreeMap::new();
     for (i, &(c, k)) in faces.iter().enumerate() {
-        let (f, _) = mesh.face_array(c, k as usize);
+        let (f, n) = mesh.face_array(c, k as usize);
         let keys: Vec<(u32, u32)> = if mesh.dim == 2 {
-            f.iter().map(|&v| (v, v)).collect()
+            // Only the face's own vertices: `f[n..]` is padding (`NONE`), which every face
+            // would share.
+            f[..n].iter().map(|&v| (v, v)).collect()
         } else {
             vec![
                 (f[0].min(f[1]), f[0].max(f[1])),
