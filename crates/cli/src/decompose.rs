@@ -16,7 +16,9 @@ pub struct DecomposeArgs {
     /// The scene file (*.scene.json).
     pub scene: PathBuf,
     /// Boundary sampling resolution (default: from the scene's smallest gap and feature).
-    #[arg(long, value_name = "H")]
+    // Negative numbers are taken as values, so that `--resolution -1` is reported as a bad
+    // resolution rather than an unknown option.
+    #[arg(long, value_name = "H", allow_negative_numbers = true)]
     pub resolution: Option<f64>,
     /// Write an SVG picture (2D scenes).
     #[arg(long, value_name = "F")]
@@ -73,6 +75,20 @@ pub fn write_pictures(
 /// Runs `finer decompose`.
 pub fn run(args: &DecomposeArgs) -> Result<ExitCode, CliError> {
     let scene = load_scene(&args.scene)?;
+    // Refuse a picture of the wrong kind before the (possibly long) decomposition, and before
+    // any output is written.
+    if args.svg.is_some() && scene.dim() != 2 {
+        return Err(CliError::in_file(
+            &args.scene,
+            "--svg draws 2D scenes; use --glb for a 3D scene",
+        ));
+    }
+    if args.glb.is_some() && scene.dim() != 3 {
+        return Err(CliError::in_file(
+            &args.scene,
+            "--glb draws 3D scenes; use --svg for a 2D scene",
+        ));
+    }
     let cover = cover_of(&args.scene, &scene, args.resolution)?;
     write_pictures(
         &args.scene,

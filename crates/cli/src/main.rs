@@ -46,10 +46,28 @@ fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
-            // Help and version go to stdout with success; usage errors exit 2 like bad input.
-            let code = if e.use_stderr() { 2 } else { 0 };
-            let _ = e.print();
-            return ExitCode::from(code);
+            // Help and version go to stdout with success; usage errors exit 2 like bad input,
+            // as one line (clap's first line, without its usage block and tips). A missing
+            // subcommand or argument shows the help, which is what the user needs then.
+            if !e.use_stderr()
+                || e.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            {
+                let _ = e.print();
+                return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
+            }
+            // Clap's message is its first paragraph (e.g. "the following required arguments
+            // were not provided:" and the list under it), joined into one line.
+            let text = e.render().to_string();
+            let paragraph: Vec<&str> = text
+                .lines()
+                .map(str::trim)
+                .skip_while(|l| l.is_empty())
+                .take_while(|l| !l.is_empty())
+                .collect();
+            let joined = paragraph.join(" ");
+            let message = joined.strip_prefix("error: ").unwrap_or(&joined);
+            eprintln!("finer: error: {message} (see 'finer --help')");
+            return ExitCode::from(2);
         }
     };
     match run(cli) {

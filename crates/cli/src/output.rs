@@ -13,7 +13,17 @@ pub fn write_file_atomic(path: &Path, contents: &[u8]) -> Result<(), CliError> {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(|e| CliError::io(path, &e))?;
+    let mut builder = tempfile::Builder::new();
+    // A temporary file is private (0600) by default; the output should get the permissions
+    // of any file the user creates (0666 less the umask).
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(std::fs::Permissions::from_mode(0o666));
+    }
+    let mut tmp = builder
+        .tempfile_in(dir)
+        .map_err(|e| CliError::io(path, &e))?;
     tmp.write_all(contents)
         .map_err(|e| CliError::io(path, &e))?;
     tmp.flush().map_err(|e| CliError::io(path, &e))?;
