@@ -147,3 +147,64 @@ proptest! {
         );
     }
 }
+
+/// Regions sharing an adjacency set keep their indices when `h` changes: a scene found by the
+/// random search (walls "single") whose corner regions, all `{walls}`, swapped indices at h/2
+/// while regions were ordered by centroid x first (two corners on one side of the room have
+/// almost the same x).
+#[test]
+fn regions_with_one_set_keep_their_indices_when_h_halves() {
+    let s = Scene2 {
+        size: [4.0, 6.0],
+        walls: "single",
+        obstacles: vec![
+            Shape2::Box {
+                min: [0.26444715803371666, 0.2269164674497892],
+                max: [2.0, 1.5068986533819981],
+            },
+            Shape2::Box {
+                min: [2.571804211592581, 2.5345747502875606],
+                max: [3.5566986338794, 4.0],
+            },
+            Shape2::Box {
+                min: [0.0, 4.2067171928107765],
+                max: [2.0, 5.458911385370619],
+            },
+        ],
+    };
+    let scene = s.scene();
+    let h = fine_resolution(&scene);
+    let reference = signature(&cover(&scene, Some(h)));
+    assert!(reference.0.contains("4#1"), "two corner regions: {:?}", reference.0);
+    for f in [2.0, 4.0] {
+        let other = signature(&cover(&scene, Some(h / f)));
+        assert!(reference == other, "h/{f}: {}", signature_diff(&reference, &other));
+    }
+}
+
+/// A box floating in a room with walls "single": the region `{box, walls}` around it is a ring,
+/// split into two halves that meet in two separate places, so two portals (they were one while
+/// 2D portal faces were joined through the padding entry of their vertex lists).
+#[test]
+fn the_halves_of_a_split_ring_share_two_portals() {
+    let s = Scene2 {
+        size: [4.0, 4.0],
+        walls: "single",
+        obstacles: vec![Shape2::Box {
+            min: [0.5, 0.5],
+            max: [1.5, 1.2],
+        }],
+    };
+    let scene = s.scene();
+    let c = cover(&scene, None);
+    check_structure(&c, 1e-9);
+    check_geometry2(&s, &scene, &c);
+    let halves: Vec<_> = c
+        .regions
+        .iter()
+        .filter(|r| r.label.obstacles.len() == 2)
+        .collect();
+    assert_eq!(halves.len(), 2);
+    assert!(halves.iter().all(|r| r.split && r.contractible));
+    assert_eq!(c.portals_between(halves[0].id, halves[1].id).count(), 2);
+}
