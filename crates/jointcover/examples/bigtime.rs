@@ -3,10 +3,10 @@
 mod common;
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let which = std::env::args().nth(1).unwrap_or_else(|| "2d".into());
-    let text = if which == "2d" {
-        common::polygons_2d(100)
-    } else {
-        common::boxes_3d(10)
+    let text = match which.as_str() {
+        "2d" => common::polygons_2d(100),
+        "2dsmall" => common::polygons_2d(32),
+        _ => common::boxes_3d(10),
     };
     let scene = finer_jointcover::scene::Scene::from_json_str(&text, None)?;
     let t = std::time::Instant::now();

@@ -34,6 +34,7 @@
 
 mod cdt;
 mod dc2;
+mod dynamic2;
 pub mod exact;
 mod filter3;
 mod incremental3;
@@ -45,6 +46,7 @@ mod tri2;
 mod tri3;
 
 pub use cdt::{ConstrainedTriangulation2, Crossing, constrained_delaunay_2d};
+pub use dynamic2::{DynamicCdt2, EditError};
 pub use incremental3::{DelaunayMesh3, Insertion3};
 pub use tri2::{Location2, NO_NEIGHBOR, Triangulation2, ValidationError, delaunay_2d};
 pub use tri3::{Location3, Triangulation3, delaunay_3d};

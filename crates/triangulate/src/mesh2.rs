@@ -89,6 +89,19 @@ pub(crate) struct Mesh2 {
     boundary: Vec<Boundary>,
     link: Vec<u32>,
     link_ghost: u32,
+    /// When set, every slot created, destroyed or changed is appended (for incremental users).
+    pub(crate) dirty: Option<Vec<u32>>,
+}
+
+/// Why a vertex could not be removed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum RemoveVertex {
+    /// The id is not a vertex.
+    NotAVertex,
+    /// A constrained edge ends at it.
+    Constrained,
+    /// It is a corner of the convex hull (removing it would change the hull's shape).
+    HullCorner,
 }
 
 /// Arrays for building the mesh of `n` points, allocated up front (by whichever thread should
@@ -235,6 +248,7 @@ impl Mesh2 {
             boundary: Vec::new(),
             link,
             link_ghost: NONE,
+            dirty: None,
         };
         // t0 = [a, b, c]; ghosts on the reversed edges: g0 on (c, b), g1 on (a, c), g2 on (b, a).
         let t0 = m.alloc([a, b, c]);
@@ -280,6 +294,7 @@ impl Mesh2 {
             boundary: Vec::new(),
             link: Vec::new(),
             link_ghost: NONE,
+            dirty: None,
         }
     }
 
@@ -293,7 +308,20 @@ impl Mesh2 {
         &self.free
     }
 
+    #[inline]
+    fn touch(&mut self, t: u32) {
+        if let Some(d) = self.dirty.as_mut() {
+            d.push(t);
+        }
+    }
+
     pub(crate) fn alloc(&mut self, v: [u32; 3]) -> u32 {
+        let t = self.alloc_untracked(v);
+        self.touch(t);
+        t
+    }
+
+    fn alloc_untracked(&mut self, v: [u32; 3]) -> u32 {
         self.live += 1;
         let slot = Tri {
             v,
@@ -311,9 +339,20 @@ impl Mesh2 {
     }
 
     pub(crate) fn release(&mut self, t: u32) {
+        self.touch(t);
         self.tri[t as usize].v = [DEAD; 3];
         self.live -= 1;
         self.free.push(t);
+    }
+
+    /// Number of triangle slots, live or free.
+    pub(crate) fn slots(&self) -> usize {
+        self.tri.len()
+    }
+
+    /// Live finite triangle slots, ascending.
+    pub(crate) fn finite_triangles(&self) -> impl Iterator<Item = u32> + '_ {
+        (0..self.tri.len() as u32).filter(move |&t| self.is_alive(t) && !self.is_ghost(t))
     }
 
     /// Whether slot `t` holds a live triangle.
@@ -651,6 +690,18 @@ impl Mesh2 {
         let nb = self.tri[t as usize].n[k];
         let kn = self.neighbor_index(nb, t);
         self.tri[nb as usize].c |= 1 << kn;
+        self.touch(t);
+        self.touch(nb);
+    }
+
+    /// Clears the constraint on edge `k` of triangle `t`, on both sides.
+    pub(crate) fn unmark_edge(&mut self, t: u32, k: usize) {
+        self.tri[t as usize].c &= !(1 << k);
+        let nb = self.tri[t as usize].n[k];
+        let kn = self.neighbor_index(nb, t);
+        self.tri[nb as usize].c &= !(1 << kn);
+        self.touch(t);
+        self.touch(nb);
     }
 
     /// Replaces the two triangles on either side of the edge `k` of `t` by the two triangles on the
@@ -671,6 +722,8 @@ impl Mesh2 {
         let c_ca = self.tri[t as usize].c >> next(k) & 1;
         let c_bd = self.tri[u as usize].c >> next(ku) & 1;
         let c_dc = self.tri[u as usize].c >> prev(ku) & 1;
+        self.touch(t);
+        self.touch(u);
         // New t = [a, b, d], new u = [a, d, c].
         self.tri[t as usize].v = [a, b, d];
         self.tri[t as usize].n = [n_bd, u, n_ab];
@@ -790,6 +843,183 @@ impl Mesh2 {
             self.flip(t, k);
             stack.extend([(x, p), (p, d), (d, q), (q, x)]);
         }
+    }
+
+    /// Removes vertex `v`, which must have no constrained edge, and fills its star with the
+    /// (constrained) Delaunay triangulation of the star's polygon: convex ears whose circumcircle
+    /// holds no other polygon vertex (under the same perturbation as insertion) are cut off one
+    /// by one, then Lawson flips restore the property across the polygon's edges. A vertex on a
+    /// hull edge (collinear with its hull neighbours) can be removed; a hull corner cannot.
+    pub(crate) fn remove_vertex(&mut self, v: u32) -> Result<(), RemoveVertex> {
+        if v as usize >= self.vt.len() || self.vt[v as usize] == NONE {
+            return Err(RemoveVertex::NotAVertex);
+        }
+        let star: Vec<u32> = self.star(v).collect();
+        // Link vertices in counter-clockwise order, the outer neighbour and constraint bit of
+        // each link edge.
+        let mut link = Vec::with_capacity(star.len());
+        let mut outer = Vec::with_capacity(star.len());
+        for &t in &star {
+            let k = self.index_of(t, v);
+            let tr = self.tri[t as usize];
+            if tr.c & ((1 << next(k)) | (1 << prev(k))) != 0 {
+                return Err(RemoveVertex::Constrained);
+            }
+            link.push(tr.v[next(k)]);
+            outer.push((tr.n[k], tr.c >> k & 1 == 1));
+        }
+        let ghost_at = link.iter().position(|&x| x == GHOST);
+        if let Some(g) = ghost_at {
+            // Rotate so the ghost is last: link = [x0 .. x(m-1), GHOST].
+            let shift = (g + 1) % link.len();
+            link.rotate_left(shift);
+            outer.rotate_left(shift);
+            let m = link.len() - 1;
+            if m < 2 {
+                return Err(RemoveVertex::HullCorner);
+            }
+            let (x0, xl) = (link[0], link[m - 1]);
+            if orient2d(self.point(x0), self.point(v), self.point(xl)) != 0.0 {
+                return Err(RemoveVertex::HullCorner);
+            }
+        }
+        let polygon: Vec<u32> = match ghost_at {
+            Some(_) => link[..link.len() - 1].to_vec(),
+            None => link.clone(),
+        };
+        let mut new_tris = self.ear_triangulation(&polygon);
+        // The hull case: outer[m-1] is beyond (x(m-1), G) and outer[m] beyond (G, x0).
+        let mut ghost_outer = None;
+        if ghost_at.is_some() {
+            let m = link.len() - 1;
+            new_tris.push([link[0], link[m - 1], GHOST]);
+            ghost_outer = Some((outer[m - 1].0, outer[m].0));
+        }
+        for &t in &star {
+            self.release(t);
+        }
+        let ids: Vec<u32> = new_tris.iter().map(|&t| self.alloc(t)).collect();
+        // Directed edge -> (triangle, edge index) of the new triangles.
+        let mut edges: Vec<((u32, u32), u32, usize)> = Vec::with_capacity(3 * ids.len());
+        for (&t, tri) in ids.iter().zip(&new_tris) {
+            for k in 0..3 {
+                edges.push(((tri[next(k)], tri[prev(k)]), t, k));
+            }
+        }
+        edges.sort_unstable();
+        let find = |e: (u32, u32)| -> Option<(u32, usize)> {
+            edges
+                .binary_search_by(|probe| probe.0.cmp(&e))
+                .ok()
+                .map(|i| (edges[i].1, edges[i].2))
+        };
+        for &(e, t, k) in &edges {
+            if let Some((u, _)) = find((e.1, e.0)) {
+                self.tri[t as usize].n[k] = u;
+            }
+        }
+        // Link edges of the polygon to the outside.
+        let m = polygon.len();
+        for i in 0..m {
+            let (x, y) = (polygon[i], polygon[(i + 1) % m]);
+            if ghost_at.is_some() && i == m - 1 {
+                break; // (x(m-1), x0) is the new hull edge, handled with the ghost
+            }
+            let (nb, constrained) = outer[i];
+            let Some((t, k)) = find((x, y)) else {
+                continue;
+            };
+            self.tri[t as usize].n[k] = nb;
+            if constrained {
+                self.tri[t as usize].c |= 1 << k;
+            }
+            let nv = self.tri[nb as usize].v;
+            if let Some(kn) = (0..3).find(|&j| nv[next(j)] == y && nv[prev(j)] == x) {
+                self.tri[nb as usize].n[kn] = t;
+            }
+        }
+        if let Some((after, before)) = ghost_outer {
+            let g = ids[ids.len() - 1];
+            let (x0, xl) = (polygon[0], polygon[m - 1]);
+            // Ghost [x0, xl, G]: edge 0 = (xl, G) faces `after`, edge 1 = (G, x0) faces `before`.
+            self.tri[g as usize].n[0] = after;
+            self.tri[g as usize].n[1] = before;
+            for (nb, a, b) in [(after, GHOST, xl), (before, x0, GHOST)] {
+                let nv = self.tri[nb as usize].v;
+                if let Some(kn) = (0..3).find(|&j| nv[next(j)] == a && nv[prev(j)] == b) {
+                    self.tri[nb as usize].n[kn] = g;
+                }
+            }
+            // Its hull edge (x0, xl) faces the finite triangle having (xl, x0).
+            if let Some((t, k)) = find((xl, x0)) {
+                self.tri[g as usize].n[2] = t;
+                self.tri[t as usize].n[k] = g;
+            }
+        }
+        for (&t, tri) in ids.iter().zip(&new_tris) {
+            for &x in tri {
+                if x != GHOST {
+                    self.vt[x as usize] = t;
+                }
+            }
+        }
+        self.vt[v as usize] = NONE;
+        if self.last as usize >= self.tri.len() || !self.is_alive(self.last) {
+            self.last = ids[0];
+        }
+        // Restore the constrained Delaunay property around the new triangles.
+        let mut stack = Vec::new();
+        for tri in &new_tris {
+            for k in 0..3 {
+                let (a, b) = (tri[next(k)], tri[prev(k)]);
+                if a != GHOST && b != GHOST {
+                    stack.push((a, b));
+                }
+            }
+        }
+        self.legalize(stack);
+        Ok(())
+    }
+
+    /// Triangulates a simple counter-clockwise polygon (the star of a removed vertex) by cutting
+    /// convex ears whose circumcircle holds no other polygon vertex; if none qualifies (it always
+    /// does for the star of a Delaunay vertex), any ear with no vertex inside it.
+    fn ear_triangulation(&self, polygon: &[u32]) -> Vec<[u32; 3]> {
+        let mut p: Vec<u32> = polygon.to_vec();
+        let mut out = Vec::with_capacity(p.len().saturating_sub(2));
+        while p.len() > 3 {
+            let n = p.len();
+            let ear = |i: usize, strict: bool| -> bool {
+                let (a, b, c) = (p[(i + n - 1) % n], p[i], p[(i + 1) % n]);
+                let (pa, pb, pc) = (self.point(a), self.point(b), self.point(c));
+                if orient2d(pa, pb, pc) <= 0.0 {
+                    return false;
+                }
+                p.iter().all(|&x| {
+                    if x == a || x == b || x == c {
+                        return true;
+                    }
+                    let px = self.point(x);
+                    if strict {
+                        incircle_sos(pa, pb, pc, px) < 0
+                    } else {
+                        !(orient2d(pa, pb, px) >= 0.0
+                            && orient2d(pb, pc, px) >= 0.0
+                            && orient2d(pc, pa, px) >= 0.0)
+                    }
+                })
+            };
+            let i = (0..n)
+                .find(|&i| ear(i, true))
+                .or_else(|| (0..n).find(|&i| ear(i, false)))
+                .unwrap_or(0);
+            out.push([p[(i + n - 1) % n], p[i], p[(i + 1) % n]]);
+            p.remove(i);
+        }
+        if p.len() == 3 {
+            out.push([p[0], p[1], p[2]]);
+        }
+        out
     }
 
     /// Removes the last point added by [`Self::push_point`] (which must not be a vertex).

@@ -517,6 +517,16 @@ impl Triangulation2 {
     ///
     /// The first violated invariant, described.
     pub fn validate(&self) -> Result<(), ValidationError> {
+        self.validate_with(true)
+    }
+
+    /// [`Self::validate`] without requiring every point to be a vertex (for edited
+    /// triangulations, whose removed vertices keep their points).
+    pub(crate) fn validate_triangles(&self) -> Result<(), ValidationError> {
+        self.validate_with(false)
+    }
+
+    fn validate_with(&self, every_point: bool) -> Result<(), ValidationError> {
         let fail = |s: String| Err(ValidationError(s));
         let np = self.points.len();
         let nt = self.triangles.len();
@@ -569,6 +579,9 @@ impl Triangulation2 {
             }
         }
         for (i, &r) in self.representative.iter().enumerate() {
+            if !every_point && !used[r as usize] {
+                continue;
+            }
             if r as usize == i {
                 if !used[i] {
                     return fail(format!("point {i} is neither a vertex nor a duplicate"));
@@ -582,6 +595,9 @@ impl Triangulation2 {
         }
         for (i, &t) in self.vertex_triangle.iter().enumerate() {
             let r = self.representative[i];
+            if !every_point && !used[r as usize] {
+                continue;
+            }
             if t as usize >= nt || !self.triangles[t as usize].contains(&r) {
                 return fail(format!("vertex_triangle of point {i} is wrong"));
             }
