@@ -781,46 +781,6 @@ impl ConstraintInserter {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::order::SplitMix64;
-
-    #[test]
-    fn random_small_cases_keep_the_mesh_valid() {
-        let mut rng = SplitMix64::new(3);
-        let only: Option<usize> = std::env::var("CASE").ok().and_then(|s| s.parse().ok());
-        for case in 0..3000 {
-            let n = 6 + rng.below(40);
-            let grid = case % 2 == 0;
-            let points: Vec<[f64; 2]> = (0..n)
-                .map(|_| {
-                    if grid {
-                        [rng.below(6) as f64, rng.below(6) as f64]
-                    } else {
-                        [
-                            rng.next_u64() as f64 / 2f64.powi(64),
-                            rng.next_u64() as f64 / 2f64.powi(64),
-                        ]
-                    }
-                })
-                .collect();
-            let segments: Vec<[u32; 2]> = (0..rng.below(10))
-                .map(|_| [rng.below(n) as u32, rng.below(n) as u32])
-                .filter(|[a, b]| points[*a as usize] != points[*b as usize])
-                .collect();
-            if only.is_some_and(|c| c != case) {
-                continue;
-            }
-            match constrained_delaunay_2d(&points, &segments) {
-                Ok(cdt) => cdt.triangulation().validate().unwrap(),
-                Err(Error::Degenerate { .. } | Error::TooFewPoints { .. }) => {}
-                Err(e) => panic!("{e}"),
-            }
-        }
-    }
-}
-
 impl Mesh2 {
     /// Makes `(a, v)` a constrained edge by flipping the edges the segment crosses (`crossed`
     /// lists the triangles it passes through, in order; no vertex lies on the open segment), then
@@ -878,5 +838,45 @@ impl Mesh2 {
         // The new edge is constrained before legalizing, so it is never flipped away.
         m.mark_constrained(a, v);
         m.legalize(fresh);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::order::SplitMix64;
+
+    #[test]
+    fn random_small_cases_keep_the_mesh_valid() {
+        let mut rng = SplitMix64::new(3);
+        let only: Option<usize> = std::env::var("CASE").ok().and_then(|s| s.parse().ok());
+        for case in 0..3000 {
+            let n = 6 + rng.below(40);
+            let grid = case % 2 == 0;
+            let points: Vec<[f64; 2]> = (0..n)
+                .map(|_| {
+                    if grid {
+                        [rng.below(6) as f64, rng.below(6) as f64]
+                    } else {
+                        [
+                            rng.next_u64() as f64 / 2f64.powi(64),
+                            rng.next_u64() as f64 / 2f64.powi(64),
+                        ]
+                    }
+                })
+                .collect();
+            let segments: Vec<[u32; 2]> = (0..rng.below(10))
+                .map(|_| [rng.below(n) as u32, rng.below(n) as u32])
+                .filter(|[a, b]| points[*a as usize] != points[*b as usize])
+                .collect();
+            if only.is_some_and(|c| c != case) {
+                continue;
+            }
+            match constrained_delaunay_2d(&points, &segments) {
+                Ok(cdt) => cdt.triangulation().validate().unwrap(),
+                Err(Error::Degenerate { .. } | Error::TooFewPoints { .. }) => {}
+                Err(e) => panic!("{e}"),
+            }
+        }
     }
 }
