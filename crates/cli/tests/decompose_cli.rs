@@ -99,7 +99,14 @@ fn check_report(v: &Value, dim: u64) {
     for (i, r) in regions.iter().enumerate() {
         assert_eq!(
             keys(r),
-            set(&["id", "label", "obstacles", "measure", "contractible", "simplices"])
+            set(&[
+                "id",
+                "label",
+                "obstacles",
+                "measure",
+                "contractible",
+                "simplices"
+            ])
         );
         assert_eq!(r["id"].as_u64().unwrap(), i as u64);
         assert!(labels.insert(r["label"].as_str().unwrap().to_string()));
@@ -159,7 +166,12 @@ fn decompose_prints_the_decomposition_json() {
         check_report(&v, dim);
     }
     // --resolution is used.
-    let o = finer(&["decompose", &scene_file("box-room-2d"), "--resolution", "0.25"]);
+    let o = finer(&[
+        "decompose",
+        &scene_file("box-room-2d"),
+        "--resolution",
+        "0.25",
+    ]);
     assert!(o.status.success());
     let v: Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["resolution"], 0.25);
@@ -177,8 +189,7 @@ fn json_svg_and_glb_files_are_written() {
     assert!(o.stdout.is_empty(), "with --json nothing goes to stdout");
     let from_file: Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
     check_report(&from_file, 2);
-    let printed: Value =
-        serde_json::from_slice(&finer(&["decompose", &scene]).stdout).unwrap();
+    let printed: Value = serde_json::from_slice(&finer(&["decompose", &scene]).stdout).unwrap();
     assert_eq!(without_seconds(from_file), without_seconds(printed));
     check_svg(&std::fs::read_to_string(&svg).unwrap());
     // The outputs get ordinary permissions, like a file the user creates.
@@ -250,7 +261,10 @@ fn check_glb(b: &[u8]) {
     assert_eq!(&b[bin_at + 4..bin_at + 8], b"BIN\0");
     assert_eq!(bin_at + 8 + bin_len, b.len());
     assert_eq!(doc["asset"]["version"], "2.0");
-    assert_eq!(doc["buffers"][0]["byteLength"].as_u64().unwrap() as usize, bin_len);
+    assert_eq!(
+        doc["buffers"][0]["byteLength"].as_u64().unwrap() as usize,
+        bin_len
+    );
     let views = doc["bufferViews"].as_array().unwrap();
     for v in views {
         let end = v["byteOffset"].as_u64().unwrap() + v["byteLength"].as_u64().unwrap();
@@ -260,7 +274,10 @@ fn check_glb(b: &[u8]) {
     let positions = accessors[0]["count"].as_u64().unwrap() as usize;
     for a in accessors {
         let view = &views[a["bufferView"].as_u64().unwrap() as usize];
-        let per = match (a["componentType"].as_u64().unwrap(), a["type"].as_str().unwrap()) {
+        let per = match (
+            a["componentType"].as_u64().unwrap(),
+            a["type"].as_str().unwrap(),
+        ) {
             (5126, "VEC3") => 12,
             (5125, "SCALAR") => 4,
             other => panic!("unexpected accessor {other:?}"),
@@ -383,7 +400,12 @@ fn bad_scenes_and_options_give_one_line_and_no_output() {
     for (args, needles) in cases {
         let mut all = vec!["decompose".to_string()];
         all.extend(args.iter().cloned());
-        all.extend(["--json".into(), s(&json).into(), "--svg".into(), s(&svg).into()]);
+        all.extend([
+            "--json".into(),
+            s(&json).into(),
+            "--svg".into(),
+            s(&svg).into(),
+        ]);
         let refs: Vec<&str> = all.iter().map(String::as_str).collect();
         let o = finer(&refs);
         assert_bad_input(&o, &needles);
@@ -423,7 +445,10 @@ fn demo_writes_a_summary_and_one_picture_per_bundled_scene() {
         ("maze-2d", "svg"),
     ];
     for (name, ext) in scenes {
-        assert!(summary.contains(&format!("| {name} |")), "summary lacks {name}");
+        assert!(
+            summary.contains(&format!("| {name} |")),
+            "summary lacks {name}"
+        );
         let picture = std::fs::read(out.join(format!("{name}.{ext}"))).unwrap();
         if ext == "svg" {
             check_svg(&String::from_utf8(picture).unwrap());
@@ -439,7 +464,12 @@ fn demo_writes_a_summary_and_one_picture_per_bundled_scene() {
     let pictures = std::fs::read_dir(&out)
         .unwrap()
         .filter(|e| {
-            let n = e.as_ref().unwrap().file_name().to_string_lossy().into_owned();
+            let n = e
+                .as_ref()
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .into_owned();
             n.ends_with(".svg") || n.ends_with(".glb")
         })
         .count();
