@@ -100,6 +100,8 @@ pub(crate) fn decompose_planar(
         owner_start,
         owner_ids,
     };
+    let mesh = crate::canonical::canonical_planar(mesh);
+    clock.lap("canonical numbering");
     let obstacles = obstacle_infos(scene);
     let free = free_area(plane);
     let stats = Stats {
@@ -116,6 +118,16 @@ pub(crate) fn decompose_planar(
     let mut cover = assemble(mesh, obstacles, h, bounds, free, stats);
     cover.stats.seconds = started.elapsed().as_secs_f64();
     Ok(cover)
+}
+
+/// The obstacles and walls of a 2D scene's geometry, by id.
+pub(crate) fn planar_obstacle_infos(plane: &Planar) -> Vec<ObstacleInfo> {
+    (1..=plane.obstacle_count() as u32)
+        .map(|i| ObstacleInfo {
+            id: ObstacleId(i),
+            name: plane.name(ObstacleId(i)).unwrap_or("?").to_string(),
+        })
+        .collect()
 }
 
 /// The obstacles and walls of a scene, by id.
@@ -146,7 +158,7 @@ fn estimated_samples(plane: &Planar, h: f64) -> f64 {
 }
 
 /// The box's area minus the obstacles' areas (shoelace formula).
-fn free_area(plane: &Planar) -> f64 {
+pub(crate) fn free_area(plane: &Planar) -> f64 {
     let [x0, y0] = plane.bounds.min;
     let [x1, y1] = plane.bounds.max;
     let mut area = (x1 - x0) * (y1 - y0);

@@ -23,9 +23,11 @@
 mod build2;
 mod build3;
 pub mod bundled;
+mod canonical;
 mod cover;
 pub mod draw;
 mod graph;
+mod incremental;
 pub mod label;
 pub mod mesh;
 mod regions;
@@ -37,6 +39,7 @@ mod walk;
 
 pub use cover::{JointCover, ObstacleInfo, Portal, PortalId, Region, RegionId, Stats};
 pub use graph::{Crossing, ObstacleGraph, RegionComplex};
+pub use incremental::{IncrementalCover2, UpdateError, UpdateStats};
 pub use label::RegionLabel;
 pub use report::{
     DecompositionReport, ObstacleEntry, ObstacleGraphEntry, PortalEntry, RegionEntry, StatsEntry,

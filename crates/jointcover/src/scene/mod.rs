@@ -39,6 +39,7 @@ use serde::Deserialize;
 
 mod build;
 mod distance;
+mod edit2;
 mod error;
 mod features;
 mod format;
@@ -51,6 +52,7 @@ mod shapes;
 mod spatial;
 mod sweep;
 
+pub(crate) use edit2::{PolygonEdit, apply_edit};
 pub use error::{ProblemKind, SceneError, Within};
 pub use features::FeatureSizes;
 pub use planar::{Planar, Polygon, WallSegment};

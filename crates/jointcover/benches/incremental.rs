@@ -1,0 +1,46 @@
+//! Moving one obstacle of a 1,024-obstacle 2D scene: the incremental update against a rebuild
+//! of the same scene at the same resolution, in the same run.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use finer_jointcover::scene::{ObstacleId, Scene};
+use finer_jointcover::{DecomposeOptions, IncrementalCover2, decompose};
+
+mod common;
+
+fn bench(c: &mut Criterion) {
+    let text = common::polygons_2d(32);
+    let scene = Scene::from_json_str(&text, None).unwrap_or_else(|e| panic!("{e}"));
+    let mut inc = IncrementalCover2::new(&scene, &DecomposeOptions::default())
+        .unwrap_or_else(|e| panic!("{e}"));
+    let options = DecomposeOptions {
+        resolution: Some(inc.resolution()),
+    };
+    let mut g = c.benchmark_group("incremental 2D, 1,024 polygons");
+    g.sample_size(20);
+    g.bench_function("rebuild", |b| {
+        b.iter(|| decompose(&scene, &options).map(|c| c.regions.len()))
+    });
+    // The polygon in the middle, moved a little and back on alternate iterations.
+    let id = ObstacleId(16 * 32 + 16 + 1);
+    let mut sign = 1.0;
+    g.bench_function("move one obstacle", |b| {
+        b.iter(|| {
+            let r = inc.move_obstacle(id, [0.03 * sign, 0.02 * sign]);
+            sign = -sign;
+            r.map(|()| inc.cover().regions.len())
+        })
+    });
+    g.finish();
+    let s = inc.last_update();
+    eprintln!(
+        "last move: {} triangles changed, {} points out, {} in; {:.2} ms local, {:.2} ms assembling",
+        s.triangles_changed,
+        s.points_removed,
+        s.points_inserted,
+        1e3 * s.seconds_local,
+        1e3 * s.seconds_assemble
+    );
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

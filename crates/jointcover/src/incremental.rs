@@ -1,0 +1,627 @@
+//! Updating a 2D joint cover when one obstacle moves, appears or disappears, without rebuilding
+//! it from the scene.
+//!
+//! The expensive part of a decomposition is sampling the boundaries and triangulating the
+//! samples. An edit changes the samples only on the boundaries of the edited obstacle and of
+//! the obstacles it touches before or after the edit (their boundary pieces are cut where they
+//! meet it): the *affected* obstacles. Those are sampled again, together with the obstacles
+//! touching them (whose corners cut the affected boundaries), by the same sampler a rebuild
+//! uses, so the new samples are exactly a rebuild's. The triangulation
+//! ([`finer_triangulate::DynamicCdt2`]) then loses the old samples and constraints of the
+//! affected obstacles and gains the new ones; the perturbed constrained Delaunay triangulation
+//! of a point and segment set is unique, so it ends exactly as a rebuild's triangulation.
+//! Only the triangles the edit touched are classified again (free or inside an obstacle).
+//!
+//! The regions, labels, portals and complexes are then assembled from the updated cell mesh by
+//! the same code as a rebuild, over the whole mesh: that step is global (region labels are
+//! numbered across the scene) and is what an update still costs; see `docs/benchmarks.md`.
+//!
+//! With walls `"none"`, the box sides are sampled without an owner; an obstacle touching the
+//! box then changes samples this bookkeeping does not track, and the whole boundary is sampled
+//! again (still without retriangulating from scratch).
+
+use std::collections::{BTreeMap, BTreeSet, HashMap};
+
+use smallvec::SmallVec;
+
+use finer_triangulate::{DynamicCdt2, NO_NEIGHBOR};
+
+use crate::build2::{free_area, planar_obstacle_infos};
+use crate::cover::{JointCover, Stats, assemble};
+use crate::mesh::{CellKind, CellMesh, NONE};
+use crate::sample2::{Interior, sample};
+use crate::scene::{Geometry, ObstacleId, Planar, PolygonEdit, Scene, WallsMode, apply_edit};
+use crate::{CoverError, DecomposeOptions, default_resolution};
+
+/// Why an update was refused or failed. A refused update leaves the cover as it was.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum UpdateError {
+    /// Incremental updates are for 2D scenes.
+    #[error("incremental updates need a 2D scene")]
+    NotPlanar,
+    /// No obstacle (polygon; walls cannot be edited) has this id.
+    #[error("there is no obstacle with id {0}")]
+    UnknownObstacle(u32),
+    /// The edited scene would be invalid (overlap, outside the bounds, not simple, ...).
+    #[error("{0}")]
+    Rejected(String),
+    /// Building the cover failed.
+    #[error(transparent)]
+    Cover(#[from] CoverError),
+}
+
+/// What the last update did, for benchmarks and tests.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct UpdateStats {
+    /// Obstacles (walls included) whose boundary was sampled again.
+    pub affected: Vec<ObstacleId>,
+    /// Whether the whole boundary was sampled again (walls `"none"`, obstacle touching the box).
+    pub resampled_everything: bool,
+    /// Sample points removed from and inserted into the triangulation.
+    pub points_removed: usize,
+    /// Sample points inserted.
+    pub points_inserted: usize,
+    /// Triangle slots the edit created, destroyed or changed.
+    pub triangles_changed: usize,
+    /// Seconds spent before assembling the regions (sampling, triangulation edits,
+    /// classification) and assembling them.
+    pub seconds_local: f64,
+    /// Seconds spent assembling regions, labels and portals.
+    pub seconds_assemble: f64,
+}
+
+/// A 2D joint cover that follows obstacle edits (see the module documentation).
+#[derive(Debug, Clone)]
+pub struct IncrementalCover2 {
+    walls: WallsMode,
+    h: f64,
+    plane: Planar,
+    tracked: Tracked,
+    cover: JointCover,
+    last: UpdateStats,
+}
+
+/// The triangulation with what each vertex, constraint and triangle means.
+#[derive(Debug, Clone)]
+struct Tracked {
+    cdt: DynamicCdt2,
+    /// Owners of each vertex (by vertex id; empty for removed vertices and box-only samples).
+    owners: Vec<SmallVec<[ObstacleId; 2]>>,
+    /// Live vertex at each sample position.
+    at: HashMap<[u64; 2], u32>,
+    /// Constrained boundary pieces, directed as sampled, with their owners' sides.
+    pieces: BTreeMap<(u32, u32), PieceOwners>,
+    /// What fills each triangle slot.
+    kind: Vec<CellKind>,
+}
+
+/// The owners of a boundary piece with the side of each one's interior.
+type PieceOwners = SmallVec<[(ObstacleId, Interior); 2]>;
+
+fn key(p: &[f64; 2]) -> [u64; 2] {
+    [(p[0] + 0.0).to_bits(), (p[1] + 0.0).to_bits()]
+}
+
+impl IncrementalCover2 {
+    /// Decomposes a 2D scene, keeping what later updates need. The resolution stays fixed for
+    /// the life of the cover (the default is taken from the scene as given).
+    ///
+    /// # Errors
+    /// The scene is 3D, the resolution is bad, or the triangulation fails.
+    pub fn new(scene: &Scene, options: &DecomposeOptions) -> Result<Self, UpdateError> {
+        let Geometry::Planar(plane) = &scene.geometry else {
+            return Err(UpdateError::NotPlanar);
+        };
+        let h = match options.resolution {
+            Some(h) if h.is_finite() && h > 0.0 => h,
+            Some(h) => return Err(CoverError::BadResolution(h).into()),
+            None => default_resolution(scene),
+        };
+        let started = std::time::Instant::now();
+        let samples = sample(plane, scene.walls, h);
+        let segments: Vec<[u32; 2]> = samples.segments.iter().map(|s| s.ends).collect();
+        let (cdt, ids) =
+            DynamicCdt2::new(&samples.points, &segments).map_err(CoverError::Triangulation)?;
+        let mut tracked = Tracked {
+            owners: vec![SmallVec::new(); cdt.point_count()],
+            at: HashMap::with_capacity(samples.points.len()),
+            pieces: BTreeMap::new(),
+            kind: vec![CellKind::Free; cdt.slot_count()],
+            cdt,
+        };
+        for (i, p) in samples.points.iter().enumerate() {
+            let v = ids[i];
+            tracked.owners[v as usize] = samples.owners[i].clone();
+            tracked.at.insert(key(p), v);
+        }
+        for s in &samples.segments {
+            tracked.pieces.insert(
+                (ids[s.ends[0] as usize], ids[s.ends[1] as usize]),
+                s.owners.clone(),
+            );
+        }
+        let all: Vec<u32> = tracked.cdt.triangles().collect();
+        tracked.classify(&all);
+        let local = started.elapsed().as_secs_f64();
+        let cover = tracked.cover(plane, h, started)?;
+        let last = UpdateStats {
+            resampled_everything: true,
+            points_inserted: samples.points.len(),
+            triangles_changed: all.len(),
+            seconds_local: local,
+            seconds_assemble: started.elapsed().as_secs_f64() - local,
+            ..UpdateStats::default()
+        };
+        Ok(IncrementalCover2 {
+            walls: scene.walls,
+            h,
+            plane: plane.clone(),
+            tracked,
+            cover,
+            last,
+        })
+    }
+
+    /// The current joint cover.
+    pub fn cover(&self) -> &JointCover {
+        &self.cover
+    }
+
+    /// The current scene geometry.
+    pub fn plane(&self) -> &Planar {
+        &self.plane
+    }
+
+    /// The sampling resolution.
+    pub fn resolution(&self) -> f64 {
+        self.h
+    }
+
+    /// What the last update (or the construction) did.
+    pub fn last_update(&self) -> &UpdateStats {
+        &self.last
+    }
+
+    /// Translates obstacle `id` by `delta`.
+    ///
+    /// # Errors
+    /// `id` is not a polygon obstacle, or the moved obstacle would overlap another one or
+    /// leave the bounds (the cover is then unchanged).
+    pub fn move_obstacle(&mut self, id: ObstacleId, delta: [f64; 2]) -> Result<(), UpdateError> {
+        let index = self.polygon_index(id)?;
+        self.edit(PolygonEdit::Move { index, delta })
+    }
+
+    /// Adds a polygon obstacle (after the existing ones, so it gets the next id and the walls'
+    /// ids move up by one). Returns its id.
+    ///
+    /// # Errors
+    /// The name is taken, or the polygon is not simple, overlaps an obstacle or leaves the
+    /// bounds.
+    pub fn add_obstacle(
+        &mut self,
+        name: &str,
+        vertices: &[[f64; 2]],
+    ) -> Result<ObstacleId, UpdateError> {
+        self.edit(PolygonEdit::Add {
+            name: name.to_string(),
+            vertices: vertices.to_vec(),
+        })?;
+        Ok(ObstacleId(self.plane.polygons.len() as u32))
+    }
+
+    /// Removes obstacle `id` (later obstacles' and the walls' ids move down by one).
+    ///
+    /// # Errors
+    /// `id` is not a polygon obstacle.
+    pub fn remove_obstacle(&mut self, id: ObstacleId) -> Result<(), UpdateError> {
+        let index = self.polygon_index(id)?;
+        self.edit(PolygonEdit::Remove { index })
+    }
+
+    fn polygon_index(&self, id: ObstacleId) -> Result<usize, UpdateError> {
+        let i = (id.0 as usize).wrapping_sub(1);
+        if i < self.plane.polygons.len() {
+            Ok(i)
+        } else {
+            Err(UpdateError::UnknownObstacle(id.0))
+        }
+    }
+
+    fn edit(&mut self, edit: PolygonEdit) -> Result<(), UpdateError> {
+        let started = std::time::Instant::now();
+        let (plane, placed) = apply_edit(&self.plane, &edit).map_err(UpdateError::Rejected)?;
+        let n_old = self.plane.polygons.len();
+        // The affected obstacles, in old ids: the edited one and everything it touches before
+        // or after; then in new ids.
+        let edited_old = match edit {
+            PolygonEdit::Move { index, .. } | PolygonEdit::Remove { index } => {
+                Some(ObstacleId(index as u32 + 1))
+            }
+            PolygonEdit::Add { .. } => None,
+        };
+        let mut affected_new: BTreeSet<ObstacleId> = BTreeSet::new();
+        if let Some(p) = placed {
+            affected_new.insert(p);
+            affected_new.extend(partners(&plane.touching, p));
+        }
+        if let Some(e) = edited_old {
+            for q in partners(&self.plane.touching, e) {
+                if let Some(q) = edit.renumber(q, n_old) {
+                    affected_new.insert(q);
+                }
+            }
+        }
+        let unmap = |id: ObstacleId| -> Option<ObstacleId> {
+            // The inverse of `renumber` on surviving ids.
+            match edit {
+                PolygonEdit::Move { .. } => Some(id),
+                PolygonEdit::Add { .. } => {
+                    if id.0 as usize == n_old + 1 {
+                        None
+                    } else if id.0 as usize > n_old + 1 {
+                        Some(ObstacleId(id.0 - 1))
+                    } else {
+                        Some(id)
+                    }
+                }
+                PolygonEdit::Remove { index } => Some(if id.0 > index as u32 {
+                    ObstacleId(id.0 + 1)
+                } else {
+                    id
+                }),
+            }
+        };
+        let mut affected_old: BTreeSet<ObstacleId> =
+            affected_new.iter().filter_map(|&a| unmap(a)).collect();
+        affected_old.extend(edited_old);
+        let touches_box = |p: &Planar, id: Option<ObstacleId>| {
+            id.and_then(|id| p.polygon(id)).is_some_and(|poly| {
+                poly.vertices
+                    .iter()
+                    .any(|v| (0..2).any(|k| v[k] == p.bounds.min[k] || v[k] == p.bounds.max[k]))
+            })
+        };
+        let everything = self.walls == WallsMode::None
+            && (touches_box(&self.plane, edited_old) || touches_box(&plane, placed));
+
+        // 1. The old samples of the affected boundaries (old ids).
+        let in_old_scope =
+            |owners: &[ObstacleId]| everything || owners.iter().any(|o| affected_old.contains(o));
+        let old_vertices: Vec<u32> = (0..self.tracked.owners.len() as u32)
+            .filter(|&v| {
+                self.tracked.cdt.is_vertex(v) && in_old_scope(&self.tracked.owners[v as usize])
+            })
+            .collect();
+        let old_pieces: Vec<(u32, u32)> = self
+            .tracked
+            .pieces
+            .iter()
+            .filter(|(_, o)| everything || o.iter().any(|(id, _)| affected_old.contains(id)))
+            .map(|(&k, _)| k)
+            .collect();
+
+        // 2. Their new samples, by the rebuild's sampler, over the affected obstacles and
+        //    those touching them.
+        let mut ring = affected_new.clone();
+        for &a in &affected_new {
+            ring.extend(partners(&plane.touching, a));
+        }
+        let local = if everything {
+            sample(&plane, self.walls, self.h)
+        } else {
+            let sub = Planar::new(
+                plane.bounds,
+                plane
+                    .polygons
+                    .iter()
+                    .filter(|p| ring.contains(&p.id))
+                    .cloned()
+                    .collect(),
+                plane
+                    .walls
+                    .iter()
+                    .filter(|w| ring.contains(&w.id))
+                    .cloned()
+                    .collect(),
+                Vec::new(),
+            );
+            sample(&sub, self.walls, self.h)
+        };
+        let in_new_scope =
+            |owners: &[ObstacleId]| everything || owners.iter().any(|o| affected_new.contains(o));
+        let new_points: BTreeMap<[u64; 2], usize> = (0..local.points.len())
+            .filter(|&i| in_new_scope(&local.owners[i]))
+            .map(|i| (key(&local.points[i]), i))
+            .collect();
+        let new_pieces: BTreeMap<([u64; 2], [u64; 2]), usize> = local
+            .segments
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| everything || s.owners.iter().any(|(id, _)| affected_new.contains(id)))
+            .map(|(i, s)| {
+                let [a, b] = s.ends.map(|e| key(&local.points[e as usize]));
+                ((a, b), i)
+            })
+            .collect();
+
+        // Renumber what is kept (ids are shifted by adding or removing an obstacle).
+        if !matches!(edit, PolygonEdit::Move { .. }) {
+            for list in &mut self.tracked.owners {
+                list.retain(|o| edit.renumber(*o, n_old).is_some());
+                for o in list.iter_mut() {
+                    *o = edit.renumber(*o, n_old).unwrap_or(*o);
+                }
+            }
+            for list in self.tracked.pieces.values_mut() {
+                list.retain(|(o, _)| edit.renumber(*o, n_old).is_some());
+                for (o, _) in list.iter_mut() {
+                    *o = edit.renumber(*o, n_old).unwrap_or(*o);
+                }
+            }
+            for k in &mut self.tracked.kind {
+                if let CellKind::Obstacle(o) = *k {
+                    *k = edit
+                        .renumber(o, n_old)
+                        .map_or(CellKind::Free, CellKind::Obstacle);
+                }
+            }
+        }
+
+        // 3. Edit the triangulation: drop old pieces and samples the rebuild would not have,
+        //    then add the new ones.
+        self.tracked.cdt.track_changes();
+        let point_key = |cdt: &DynamicCdt2, v: u32| key(&cdt.point(v));
+        for (a, b) in old_pieces {
+            let k = (
+                point_key(&self.tracked.cdt, a),
+                point_key(&self.tracked.cdt, b),
+            );
+            if !new_pieces.contains_key(&k) {
+                self.tracked.cdt.remove_segment(a, b);
+                self.tracked.pieces.remove(&(a, b));
+            }
+        }
+        let mut removed = 0;
+        for v in old_vertices {
+            let k = point_key(&self.tracked.cdt, v);
+            if new_points.contains_key(&k) {
+                continue;
+            }
+            // Every constraint at a removed sample belongs to an affected boundary and went
+            // above, unless it is shared with an unaffected obstacle (then the sample stays).
+            self.tracked.cdt.remove_point(v).map_err(|e| {
+                CoverError::Internal(format!("removing a sample of an edited obstacle: {e}"))
+            })?;
+            self.tracked.at.remove(&k);
+            self.tracked.owners[v as usize].clear();
+            removed += 1;
+        }
+        let mut inserted = 0;
+        let mut vertex_of_local = vec![u32::MAX; local.points.len()];
+        for (k, &i) in &new_points {
+            let v = match self.tracked.at.get(k) {
+                Some(&v) => v,
+                None => {
+                    let v = self
+                        .tracked
+                        .cdt
+                        .insert_point(local.points[i])
+                        .map_err(|e| CoverError::Internal(format!("inserting a sample: {e}")))?;
+                    self.tracked.at.insert(*k, v);
+                    if self.tracked.owners.len() <= v as usize {
+                        self.tracked.owners.resize(v as usize + 1, SmallVec::new());
+                    }
+                    inserted += 1;
+                    v
+                }
+            };
+            self.tracked.owners[v as usize] = local.owners[i].clone();
+            vertex_of_local[i] = v;
+        }
+        for &i in new_pieces.values() {
+            let s = &local.segments[i];
+            let [a, b] = s.ends.map(|e| vertex_of_local[e as usize]);
+            if a == u32::MAX || b == u32::MAX {
+                return Err(
+                    CoverError::Internal("a new boundary piece lost its end".into()).into(),
+                );
+            }
+            if !self.tracked.pieces.contains_key(&(a, b)) {
+                self.tracked.cdt.insert_segment(a, b).map_err(|e| {
+                    CoverError::Internal(format!("constraining a boundary piece: {e}"))
+                })?;
+            }
+            self.tracked.pieces.insert((a, b), s.owners.clone());
+        }
+        let changed = self.tracked.cdt.take_changes();
+        self.tracked
+            .kind
+            .resize(self.tracked.cdt.slot_count(), CellKind::Free);
+        self.plane = plane;
+        self.tracked.classify(&changed);
+        let local_seconds = started.elapsed().as_secs_f64();
+        self.cover = self.tracked.cover(&self.plane, self.h, started)?;
+        self.last = UpdateStats {
+            affected: affected_new.into_iter().collect(),
+            resampled_everything: everything,
+            points_removed: removed,
+            points_inserted: inserted,
+            triangles_changed: changed.len(),
+            seconds_local: local_seconds,
+            seconds_assemble: started.elapsed().as_secs_f64() - local_seconds,
+        };
+        Ok(())
+    }
+}
+
+impl Tracked {
+    /// Classifies the live triangles among `changed` as free or inside an obstacle. Changed
+    /// triangles joined by unconstrained edges form groups inside one face of the constraint
+    /// arrangement: a group is inside the obstacle on whose interior side one of its
+    /// constrained edges lies, else it has the kind of an unchanged neighbour, else it is free.
+    fn classify(&mut self, changed: &[u32]) {
+        let live: Vec<u32> = changed
+            .iter()
+            .copied()
+            .filter(|&t| self.cdt.triangle(t).is_some())
+            .collect();
+        let mut pending: BTreeSet<u32> = live.iter().copied().collect();
+        let mut group = Vec::new();
+        for &start in &live {
+            if !pending.remove(&start) {
+                continue;
+            }
+            group.clear();
+            group.push(start);
+            let mut found: Option<CellKind> = None;
+            let mut inherited: Option<CellKind> = None;
+            let mut i = 0;
+            while i < group.len() {
+                let t = group[i];
+                i += 1;
+                let (Some(v), nb) = (self.cdt.triangle(t), self.cdt.neighbors(t)) else {
+                    continue;
+                };
+                for k in 0..3 {
+                    if self.cdt.is_constrained(t, k) {
+                        if found.is_none() {
+                            found = self.interior_owner(v[(k + 1) % 3], v[(k + 2) % 3]);
+                        }
+                        continue;
+                    }
+                    let u = nb[k];
+                    if u == NO_NEIGHBOR {
+                        continue;
+                    }
+                    if pending.remove(&u) {
+                        group.push(u);
+                    } else if inherited.is_none() && !changed_contains(changed, u) {
+                        inherited = Some(self.kind[u as usize]);
+                    }
+                }
+            }
+            let kind = found.or(inherited).unwrap_or(CellKind::Free);
+            for &t in &group {
+                self.kind[t as usize] = kind;
+            }
+        }
+    }
+
+    /// The obstacle whose interior lies left of the constrained edge `u → w`, if any.
+    fn interior_owner(&self, u: u32, w: u32) -> Option<CellKind> {
+        if let Some(o) = self.pieces.get(&(u, w))
+            && let Some((id, _)) = o.iter().find(|(_, s)| *s == Interior::Left)
+        {
+            return Some(CellKind::Obstacle(*id));
+        }
+        if let Some(o) = self.pieces.get(&(w, u))
+            && let Some((id, _)) = o.iter().find(|(_, s)| *s == Interior::Right)
+        {
+            return Some(CellKind::Obstacle(*id));
+        }
+        None
+    }
+
+    /// The cover of the current triangulation: live triangles and vertices numbered in
+    /// ascending order, then regions, labels and portals as in a rebuild.
+    fn cover(
+        &self,
+        plane: &Planar,
+        h: f64,
+        started: std::time::Instant,
+    ) -> Result<JointCover, CoverError> {
+        let n_slots = self.cdt.slot_count();
+        let mut cell_of_slot = vec![NONE; n_slots];
+        let mut slots = Vec::new();
+        for t in self.cdt.triangles() {
+            cell_of_slot[t as usize] = slots.len() as u32;
+            slots.push(t);
+        }
+        let mut point_of_vertex = vec![NONE; self.cdt.point_count()];
+        let mut points = Vec::new();
+        let mut owners: Vec<&[ObstacleId]> = Vec::new();
+        for v in 0..self.cdt.point_count() as u32 {
+            if self.cdt.is_vertex(v) {
+                point_of_vertex[v as usize] = points.len() as u32;
+                let p = self.cdt.point(v);
+                points.push([p[0], p[1], 0.0]);
+                owners.push(
+                    self.owners
+                        .get(v as usize)
+                        .map_or(&[][..], |o| o.as_slice()),
+                );
+            }
+        }
+        let mut cells = Vec::with_capacity(slots.len());
+        let mut neighbors = Vec::with_capacity(slots.len());
+        let mut kind = Vec::with_capacity(slots.len());
+        for &t in &slots {
+            let v = self
+                .cdt
+                .triangle(t)
+                .ok_or_else(|| CoverError::Internal("a live triangle vanished".into()))?;
+            let v = v.map(|x| point_of_vertex[x as usize]);
+            let n = self.cdt.neighbors(t).map(|u| {
+                if u == NO_NEIGHBOR {
+                    NONE
+                } else {
+                    cell_of_slot[u as usize]
+                }
+            });
+            cells.push([v[0], v[1], v[2], NONE]);
+            neighbors.push([n[0], n[1], n[2], NONE]);
+            kind.push(self.kind[t as usize]);
+        }
+        let (owner_start, owner_ids) = CellMesh::pack_owners(&owners);
+        let mesh = crate::canonical::canonical_planar(CellMesh {
+            dim: 2,
+            points,
+            cells,
+            neighbors,
+            kind,
+            owner_start,
+            owner_ids,
+        });
+        let stats = Stats {
+            seconds: 0.0,
+            points: mesh.points.len(),
+            simplices: mesh.cells.len(),
+            refinement_rounds: 0,
+            phases: Vec::new(),
+        };
+        let bounds = (
+            [plane.bounds.min[0], plane.bounds.min[1], 0.0],
+            [plane.bounds.max[0], plane.bounds.max[1], 0.0],
+        );
+        let mut cover = assemble(
+            mesh,
+            planar_obstacle_infos(plane),
+            h,
+            bounds,
+            free_area(plane),
+            stats,
+        );
+        cover.stats.seconds = started.elapsed().as_secs_f64();
+        Ok(cover)
+    }
+}
+
+/// Whether the sorted slot list holds `t`.
+fn changed_contains(changed: &[u32], t: u32) -> bool {
+    changed.binary_search(&t).is_ok()
+}
+
+/// The obstacles touching `id`.
+fn partners(touching: &[[ObstacleId; 2]], id: ObstacleId) -> impl Iterator<Item = ObstacleId> + '_ {
+    touching.iter().filter_map(move |&[a, b]| {
+        if a == id {
+            Some(b)
+        } else if b == id {
+            Some(a)
+        } else {
+            None
+        }
+    })
+}
