@@ -7,7 +7,15 @@
 //! sorted vertex numbers makes the whole cover a function of the triangle set, so an updated
 //! triangulation and a rebuilt one give the same cover.
 
+use rayon::slice::ParallelSliceMut;
+
 use crate::mesh::{CellMesh, NONE};
+
+/// A key whose unsigned order is `f64::total_cmp`'s order.
+fn total_order_key(x: f64) -> u64 {
+    let b = x.to_bits();
+    if b >> 63 == 1 { !b } else { b | (1 << 63) }
+}
 
 /// `mesh` (2D) with points in lexicographic order of their coordinates, each triangle's
 /// vertices rotated to start at its smallest (orientation kept), and triangles in
@@ -15,9 +23,9 @@ use crate::mesh::{CellMesh, NONE};
 pub(crate) fn canonical_planar(mesh: CellMesh) -> CellMesh {
     let n = mesh.points.len();
     let mut order: Vec<u32> = (0..n as u32).collect();
-    order.sort_unstable_by(|&a, &b| {
-        let (p, q) = (&mesh.points[a as usize], &mesh.points[b as usize]);
-        p[0].total_cmp(&q[0]).then(p[1].total_cmp(&q[1]))
+    order.par_sort_unstable_by_key(|&a| {
+        let p = &mesh.points[a as usize];
+        (total_order_key(p[0]), total_order_key(p[1]))
     });
     let mut rank = vec![0u32; n];
     for (r, &i) in order.iter().enumerate() {
@@ -37,7 +45,7 @@ pub(crate) fn canonical_planar(mesh: CellMesh) -> CellMesh {
         })
         .collect();
     let mut cell_order: Vec<u32> = (0..rotated.len() as u32).collect();
-    cell_order.sort_unstable_by_key(|&c| {
+    cell_order.par_sort_unstable_by_key(|&c| {
         let v = rotated[c as usize].0;
         (u128::from(v[0]) << 64) | (u128::from(v[1]) << 32) | u128::from(v[2])
     });
