@@ -5,6 +5,7 @@
 //!
 //! Case counts: `PROPTEST_CASES=N` runs `N` cases of each 2D property and `N / 4` (at least 2)
 //! of each 3D one; without it the defaults keep this file well under a minute in the dev profile.
+//! The seed is fixed (`PROPTEST_RNG_SEED=N` picks another), so every run checks the same cases.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 mod oracle;
@@ -15,6 +16,7 @@ use finer_pathclass::{Classifier, PathClass, StateComputer, path_may_exist};
 use finer_robot_topology::{PlanarBase, TopologyOptions, disc_robot, planar_chain, point_robot};
 use oracle::{Box3, Convex, FreeGrid, P2, Rng, Scene2, Scene3};
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 
 fn cases(default: u32, divisor: u32) -> ProptestConfig {
     let n = std::env::var("PROPTEST_CASES")
@@ -24,6 +26,11 @@ fn cases(default: u32, divisor: u32) -> ProptestConfig {
     ProptestConfig {
         cases: n,
         failure_persistence: None,
+        // Fixed seed: every run checks the same cases (set PROPTEST_RNG_SEED to vary them).
+        rng_seed: std::env::var("PROPTEST_RNG_SEED")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .map_or(RngSeed::Fixed(0x6669_6e65_7235), RngSeed::Fixed),
         ..ProptestConfig::default()
     }
 }
