@@ -13,7 +13,7 @@
 //! sums form an integer matrix whose Smith normal form gives a canonical representative of each
 //! class of `Z^n / relations`.
 
-use std::collections::VecDeque;
+use std::collections::{BTreeMap, VecDeque};
 
 use num_bigint::BigInt;
 use num_integer::Integer;
@@ -30,9 +30,11 @@ pub struct HomotopyKey {
     /// The reduced word in the fundamental group's free generators, when the presentation
     /// simplified to a free group (always in 2D); `None` when relations remain.
     pub pi1: Option<Vec<GroupLetter>>,
-    /// The class in `H1 = Z^n / relations`, canonical (Smith normal form coordinates: the
-    /// torsion parts reduced modulo their invariant factors, then the free parts).
-    pub h1: Vec<BigInt>,
+    /// The class in `H1 = Z^n / relations`, canonical: its nonzero Smith normal form
+    /// coordinates `(index, value)` by increasing index (torsion coordinates reduced modulo
+    /// their invariant factors, free coordinates as they are; coordinates whose factor is 1 are
+    /// always zero and never listed). Sparse, because a walk touches few of the `n` generators.
+    pub h1: Vec<(u32, BigInt)>,
 }
 
 /// The homotopy quotient of a region complex.
@@ -46,8 +48,10 @@ pub struct HomotopyQuotient {
     remaining: Vec<u32>,
     /// Relations left after elimination.
     relations: Vec<Vec<GroupLetter>>,
-    /// Unimodular column transform of the Smith normal form (rows = remaining generators).
-    transform: Vec<Vec<BigInt>>,
+    /// Unimodular column transform of the Smith normal form (rows = remaining generators),
+    /// each row as its nonzero entries `(column, value)`: the identity when there are no
+    /// relations, so mapping a walk costs only the generators it touches.
+    transform: Vec<Vec<(usize, BigInt)>>,
     /// Invariant factors (diagonal of the Smith normal form), length = rank.
     factors: Vec<BigInt>,
 }
@@ -203,7 +207,16 @@ impl HomotopyQuotient {
                 row
             })
             .collect();
-        let (factors, transform) = smith_normal_form(matrix, n);
+        let (factors, dense) = smith_normal_form(matrix, n);
+        let transform = dense
+            .into_iter()
+            .map(|row| {
+                row.into_iter()
+                    .enumerate()
+                    .filter(|(_, x)| !x.is_zero())
+                    .collect()
+            })
+            .collect();
         HomotopyQuotient {
             generator_of,
             substitutions,
@@ -247,35 +260,32 @@ impl HomotopyQuotient {
                 word = substitute(&word, *x, value);
             }
         }
-        // Exponent sums in the remaining generators, then Smith coordinates.
-        let n = self.remaining.len();
-        let mut v = vec![BigInt::zero(); n];
+        // Exponent sums in the remaining generators (sparse: a walk touches few of them), then
+        // Smith coordinates through the sparse rows of the transform.
+        let mut sums: BTreeMap<usize, i64> = BTreeMap::new();
         for &(g, s) in &word {
             if let Ok(c) = self.remaining.binary_search(&g) {
-                if s {
-                    v[c] += 1;
-                } else {
-                    v[c] -= 1;
-                }
+                *sums.entry(c).or_insert(0) += if s { 1 } else { -1 };
             }
         }
-        let mut coords: Vec<BigInt> = (0..n)
-            .map(|j| {
-                let mut s = BigInt::zero();
-                for i in 0..n {
-                    if !v[i].is_zero() {
-                        s += &v[i] * &self.transform[i][j];
-                    }
-                }
-                s
-            })
-            .collect();
-        let mut h1 = Vec::with_capacity(n);
-        for (j, c) in coords.iter_mut().enumerate() {
-            match self.factors.get(j) {
-                Some(d) if d.is_one() => {}
-                Some(d) => h1.push(c.mod_floor(d)),
-                None => h1.push(c.clone()),
+        let mut coords: BTreeMap<usize, BigInt> = BTreeMap::new();
+        for (&i, &x) in &sums {
+            if x == 0 {
+                continue;
+            }
+            for (j, t) in &self.transform[i] {
+                *coords.entry(*j).or_insert_with(BigInt::zero) += t * x;
+            }
+        }
+        let mut h1 = Vec::with_capacity(coords.len());
+        for (j, c) in coords {
+            let value = match self.factors.get(j) {
+                Some(d) if d.is_one() => continue,
+                Some(d) => c.mod_floor(d),
+                None => c,
+            };
+            if !value.is_zero() {
+                h1.push((j as u32, value));
             }
         }
         HomotopyKey {
@@ -546,8 +556,8 @@ mod tests {
             crossing(1, true),
             crossing(0, false),
         ]);
-        assert_eq!(once.h1, vec![b(1)]);
-        assert_eq!(twice.h1, vec![b(0)]);
+        assert_eq!(once.h1, vec![(0, b(1))]);
+        assert_eq!(twice.h1, vec![]);
         assert_eq!(once.pi1, None);
     }
 }

@@ -190,9 +190,9 @@ impl<'a> Classifier<'a> {
             ),
             None => format!(
                 "z{:016x}",
-                word::hash_u32s(key.h1.iter().flat_map(|x| {
+                word::hash_u32s(key.h1.iter().flat_map(|(j, x)| {
                     let (sign, digits) = x.to_u32_digits();
-                    let mut v = vec![sign as u32, digits.len() as u32];
+                    let mut v = vec![*j, sign as u32, digits.len() as u32];
                     v.extend(digits);
                     v
                 }))

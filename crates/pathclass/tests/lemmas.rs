@@ -46,8 +46,9 @@ fn classify(classifier: &Classifier<'_>, path: &[Vec<f64>], json: &str) -> PathC
         .unwrap_or_else(|e| panic!("{e}\npath {path:?}\nscene {json}"))
 }
 
-/// A random 2D scene, its cover, a start and goal, and `n` random collision-free paths between
-/// them (grid routes through random intermediate points, so they wind around obstacles).
+/// A random 2D scene, its cover, a start and goal, and `n + 2` random collision-free paths
+/// between them: grid routes through random intermediate points (so they wind around
+/// obstacles), and the first route with two random spurs (homotopic to it).
 struct Case2 {
     scene: Scene2,
     json: String,
@@ -64,9 +65,14 @@ fn case2(seed: u64, n: usize) -> Option<Case2> {
     }
     let a = comp[rng.below(comp.len())];
     let b = comp[rng.below(comp.len())];
-    let paths: Vec<Vec<Vec<f64>>> = (0..n)
-        .map(|_| grid.random_path(a, b, 3, &mut rng))
+    let routes: Vec<Vec<usize>> = (0..n)
+        .map(|_| grid.random_route(a, b, 3, &mut rng))
         .collect();
+    let mut paths: Vec<Vec<Vec<f64>>> = routes.iter().map(|r| grid.waypoints(r)).collect();
+    // Two more, homotopic to the first by construction: it with a spur out and back.
+    for _ in 0..2 {
+        paths.push(grid.waypoints(&grid.with_spur(&routes[0], &mut rng)));
+    }
     for p in &paths {
         assert!(
             scene.path_clear(p, 0.049),
@@ -86,7 +92,7 @@ fn random_scene(rng: &mut Rng) -> Scene2 {
 /// `lemma:point_finer` in 2D (same class ⇔ same homotopy), for a point robot; and the crate's
 /// homotopy key (the class word mapped through `S_W`) agrees with the cut-ray oracle.
 fn check_2d_homotopy(seed: u64) {
-    let Some(case) = case2(seed, 6) else {
+    let Some(case) = case2(seed, 5) else {
         return;
     };
     let cover = cover_of(&case.json);
@@ -432,10 +438,12 @@ fn check_lemma_4_chain(seed: u64) {
     .unwrap();
     let mut computer = StateComputer::new(&cover, &robot);
     let mut tested = 0;
+    let mut tries = 0;
     for _ in 0..200 {
         if tested >= 5 {
             break;
         }
+        tries += 1;
         let q: Vec<f64> = vec![
             rng.range(0.0, scene.size[0]),
             rng.range(0.0, scene.size[1]),
@@ -493,6 +501,10 @@ fn check_lemma_4_chain(seed: u64) {
             scale *= 0.5;
         }
     }
+    assert!(
+        tested > 0,
+        "no free chain configuration in {tries} tries\n{json}"
+    );
 }
 
 proptest! {

@@ -553,9 +553,9 @@ impl FreeGrid {
         Some(out)
     }
 
-    /// A random path from node `a` to node `b` through up to `via` random intermediate nodes
-    /// of the same component, as waypoints.
-    pub fn random_path(&self, a: usize, b: usize, via: usize, rng: &mut Rng) -> Vec<Vec<f64>> {
+    /// A random route from node `a` to node `b` through up to `via` random intermediate nodes
+    /// of the same component, as node indices.
+    pub fn random_route(&self, a: usize, b: usize, via: usize, rng: &mut Rng) -> Vec<usize> {
         let comp: Vec<usize> = (0..self.nodes.len())
             .filter(|&i| self.component[i] == self.component[a])
             .collect();
@@ -569,10 +569,33 @@ impl FreeGrid {
             let r = self.route(w[0], w[1], rng).expect("same component");
             nodes.extend_from_slice(&r[1..]);
         }
-        // Drop interior nodes where the path does not turn (fewer, longer segments).
+        nodes
+    }
+
+    /// The same route with a spur: at a random node it goes to a random node and comes back the
+    /// same way (homotopic to the route, but a different polyline whose word must cancel).
+    pub fn with_spur(&self, route: &[usize], rng: &mut Rng) -> Vec<usize> {
+        let k = rng.below(route.len());
+        let comp: Vec<usize> = (0..self.nodes.len())
+            .filter(|&i| self.component[i] == self.component[route[k]])
+            .collect();
+        let m = comp[rng.below(comp.len())];
+        let out_and_back = self.route(route[k], m, rng).expect("same component");
+        let mut nodes = route[..=k].to_vec();
+        nodes.extend_from_slice(&out_and_back[1..]);
+        nodes.extend(out_and_back.iter().rev().skip(1));
+        nodes.extend_from_slice(&route[k + 1..]);
+        nodes
+    }
+
+    /// Waypoints of a route, dropping interior nodes where it goes straight on.
+    pub fn waypoints(&self, nodes: &[usize]) -> Vec<Vec<f64>> {
         let mut pts: Vec<P2> = Vec::new();
-        for &n in &nodes {
+        for &n in nodes {
             let p = self.nodes[n];
+            if pts.last() == Some(&p) {
+                continue;
+            }
             if pts.len() >= 2 {
                 let (u, v) = (pts[pts.len() - 2], pts[pts.len() - 1]);
                 if cross(sub(v, u), sub(p, v)) == 0.0 && dot(sub(v, u), sub(p, v)) > 0.0 {
