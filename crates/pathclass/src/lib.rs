@@ -171,9 +171,17 @@ impl<'a> Classifier<'a> {
     /// # Errors
     /// See [`ClassError`]: bad waypoints or collisions, located by waypoint or segment.
     pub fn word(&self, waypoints: &[Vec<f64>]) -> Result<PathWord, ClassError> {
+        self.word_with(waypoints, &mut Vec::new())
+    }
+
+    /// [`Classifier::word`] with a reusable buffer for the traced walk (point-like robots).
+    fn word_with(
+        &self,
+        waypoints: &[Vec<f64>],
+        steps: &mut Vec<finer_jointcover::WalkStep>,
+    ) -> Result<PathWord, ClassError> {
         if self.is_point_like() {
-            let mut steps = Vec::new();
-            word::point_path_word(self.cover, waypoints, &mut steps)
+            word::point_path_word(self.cover, waypoints, steps)
         } else {
             let mut computer = StateComputer::new(self.cover, self.robot);
             word::chain_path_word(&mut computer, self.cover, waypoints, self.cover.resolution)
@@ -206,7 +214,15 @@ impl<'a> Classifier<'a> {
     /// # Errors
     /// As [`Classifier::word`].
     pub fn classify(&self, waypoints: &[Vec<f64>]) -> Result<PathClass, ClassError> {
-        let word = self.word(waypoints)?;
+        self.classify_with(waypoints, &mut Vec::new())
+    }
+
+    fn classify_with(
+        &self,
+        waypoints: &[Vec<f64>],
+        steps: &mut Vec<finer_jointcover::WalkStep>,
+    ) -> Result<PathClass, ClassError> {
+        let word = self.word_with(waypoints, steps)?;
         let (homotopy, homotopy_string) = self.homotopy(&word);
         Ok(PathClass {
             class: word.key_string(),
@@ -221,6 +237,11 @@ impl<'a> Classifier<'a> {
     where
         Self: Sync,
     {
-        paths.par_iter().map(|p| self.classify(p)).collect()
+        // One walk buffer per worker: tracing appends to it, so reusing it saves the
+        // reallocations of every path.
+        paths
+            .par_iter()
+            .map_init(Vec::new, |steps, p| self.classify_with(p, steps))
+            .collect()
     }
 }
