@@ -215,10 +215,8 @@ fn check_svg(text: &str) {
                 depth += 1;
             }
             quick_xml::events::Event::End(_) => depth -= 1,
-            quick_xml::events::Event::Empty(e) => {
-                if e.name().as_ref() == b"polygon" {
-                    polygons += 1;
-                }
+            quick_xml::events::Event::Empty(e) if e.name().as_ref() == b"polygon" => {
+                polygons += 1;
             }
             quick_xml::events::Event::Eof => break,
             _ => {}
