@@ -255,7 +255,6 @@ fn check_glb(b: &[u8]) {
         assert!(end as usize <= bin_len);
     }
     let accessors = doc["accessors"].as_array().unwrap();
-    let positions = accessors[0]["count"].as_u64().unwrap() as usize;
     for a in accessors {
         let view = &views[a["bufferView"].as_u64().unwrap() as usize];
         let per = match (a["componentType"].as_u64().unwrap(), a["type"].as_str().unwrap()) {
@@ -271,9 +270,19 @@ fn check_glb(b: &[u8]) {
     let meshes = doc["meshes"].as_array().unwrap();
     let primitives = meshes[0]["primitives"].as_array().unwrap();
     assert!(primitives.len() >= 3, "obstacles, portals and regions");
-    // Indices refer to existing positions.
+    // Indices refer to existing positions of the primitive's own POSITION accessor; a
+    // primitive without indices (the demo's path line strips, mode 3) draws its positions in
+    // order, so it needs at least two.
     for p in primitives {
-        let a = &accessors[p["indices"].as_u64().unwrap() as usize];
+        let pos = &accessors[p["attributes"]["POSITION"].as_u64().unwrap() as usize];
+        assert_eq!(pos["type"], "VEC3");
+        let positions = pos["count"].as_u64().unwrap() as usize;
+        let Some(indices) = p["indices"].as_u64() else {
+            assert_eq!(p["mode"], 3, "only line strips come without indices: {p}");
+            assert!(positions >= 2);
+            continue;
+        };
+        let a = &accessors[indices as usize];
         let v = &views[a["bufferView"].as_u64().unwrap() as usize];
         let off = 20 + json_len + 8 + v["byteOffset"].as_u64().unwrap() as usize;
         for k in 0..a["count"].as_u64().unwrap() as usize {
@@ -434,12 +443,20 @@ fn demo_writes_a_summary_and_one_picture_per_bundled_scene() {
         .unwrap();
         check_report(&report, if ext == "svg" { 2 } else { 3 });
     }
-    let pictures = std::fs::read_dir(&out)
-        .unwrap()
-        .filter(|e| {
-            let n = e.as_ref().unwrap().file_name().to_string_lossy().into_owned();
-            n.ends_with(".svg") || n.ends_with(".glb")
-        })
-        .count();
+    // Besides one picture per scene, the demo draws each 2D query's classes
+    // (`NAME-QUERY-classes.svg`); nothing else.
+    let mut pictures = 0;
+    for e in std::fs::read_dir(&out).unwrap() {
+        let n = e.unwrap().file_name().to_string_lossy().into_owned();
+        if !(n.ends_with(".svg") || n.ends_with(".glb")) {
+            continue;
+        }
+        if n.ends_with("-classes.svg") {
+            assert!(scenes.iter().any(|(name, _)| n.starts_with(&format!("{name}-"))), "{n}");
+            check_svg(&std::fs::read_to_string(out.join(&n)).unwrap());
+        } else {
+            pictures += 1;
+        }
+    }
     assert_eq!(pictures, scenes.len());
 }
