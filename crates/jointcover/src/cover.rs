@@ -229,7 +229,8 @@ fn lex(a: &[f64; 3], b: &[f64; 3]) -> std::cmp::Ordering {
         .then(a[2].total_cmp(&b[2]))
 }
 
-/// Orders regions by adjacency set, then by centroid, and numbers them.
+/// Orders regions by adjacency set, then by centroid along the axis in which the regions of
+/// that set are most spread, and numbers them.
 fn order_regions(
     mesh: &CellMesh,
     table: &SetTable,
@@ -270,6 +271,27 @@ fn order_regions(
             .cmp(&table.sets[b.raw.set as usize])
             .then(lex(&a.centroid, &b.centroid))
     });
+    // Within one adjacency set, number the regions along the axis in which their centroids
+    // are most spread out: two halves of a band around a pillar that differ in y but not in x
+    // keep their order when the sampling moves their centroids slightly.
+    for group in summaries.chunk_by_mut(|a, b| a.raw.set == b.raw.set) {
+        if group.len() < 2 {
+            continue;
+        }
+        let spread = |k: usize| {
+            let lo = group.iter().map(|s| s.centroid[k]).fold(f64::INFINITY, f64::min);
+            let hi = group.iter().map(|s| s.centroid[k]).fold(f64::NEG_INFINITY, f64::max);
+            hi - lo
+        };
+        let axis = (0..mesh.dim)
+            .max_by(|&a, &b| spread(a).total_cmp(&spread(b)).then(b.cmp(&a)))
+            .unwrap_or(0);
+        group.sort_by(|a, b| {
+            a.centroid[axis]
+                .total_cmp(&b.centroid[axis])
+                .then(lex(&a.centroid, &b.centroid))
+        });
+    }
     let mut region_of = vec![NONE; mesh.cells.len()];
     let mut regions = Vec::with_capacity(summaries.len());
     let mut index_in_set: BTreeMap<u32, u32> = BTreeMap::new();

@@ -100,6 +100,9 @@ pub struct Spatial {
     pub(crate) boxes: Vec<Aabb<3>>,
     pub(crate) triangle_boxes: Vec<Vec<Aabb<3>>>,
     pub(crate) grid: Grid<3>,
+    /// Whether obstacle `i + 1` is an axis-aligned box (its mesh is exactly `boxes[i]`), so
+    /// containment and distance are box tests.
+    pub(crate) is_box: Vec<bool>,
     /// The same meshes for parry's accelerated distance queries (`None` if parry refused one).
     distance_meshes: Vec<Option<TriMesh>>,
 }
@@ -120,6 +123,7 @@ impl Spatial {
             .map(|m| triangle_boxes(&m.vertices, &m.triangles))
             .collect();
         let grid = Grid::new(&bounds, &boxes);
+        let is_box = meshes.iter().map(|m| m.shape == ShapeKind::Box).collect();
         let distance_meshes = meshes
             .iter()
             .map(|m| {
@@ -139,6 +143,7 @@ impl Spatial {
             boxes,
             triangle_boxes: tri_boxes,
             grid,
+            is_box,
             distance_meshes,
         }
     }
@@ -174,6 +179,9 @@ impl Spatial {
     pub fn containment(&self, id: ObstacleId, p: &[f64; 3]) -> Containment {
         if let Some(m) = self.mesh(id) {
             let i = id.0 as usize - 1;
+            if self.is_box[i] {
+                return box_containment(&self.boxes[i], p);
+            }
             return point_in_mesh(
                 &m.vertices,
                 &m.triangles,
@@ -243,6 +251,9 @@ impl Spatial {
     pub fn boundary_distance(&self, id: ObstacleId, p: &[f64; 3]) -> f64 {
         if let Some(m) = self.mesh(id) {
             let i = id.0 as usize - 1;
+            if self.is_box[i] {
+                return box_boundary_distance(&self.boxes[i], p);
+            }
             if let Some(Some(tm)) = self.distance_meshes.get(i) {
                 return tm.distance_to_local_point(Vector::new(p[0], p[1], p[2]), false);
             }
@@ -265,6 +276,10 @@ impl Spatial {
     /// Floating point.
     pub fn closest_boundary_point(&self, id: ObstacleId, p: &[f64; 3]) -> Option<[f64; 3]> {
         self.mesh(id)?;
+        let i = id.0 as usize - 1;
+        if self.is_box[i] {
+            return Some(box_closest_boundary_point(&self.boxes[i], p));
+        }
         let tm = self.distance_meshes.get(id.0 as usize - 1)?.as_ref()?;
         let proj = tm.project_local_point(Vector::new(p[0], p[1], p[2]), false);
         Some([proj.point.x, proj.point.y, proj.point.z])
@@ -273,6 +288,9 @@ impl Spatial {
     /// Distance from `p` to obstacle `id`: 0 inside or on it, else to its surface (for walls,
     /// to the wall rectangles). Infinite for unknown ids.
     pub fn distance(&self, id: ObstacleId, p: &[f64; 3]) -> f64 {
+        if let Some(true) = (id.0 as usize).checked_sub(1).and_then(|i| self.is_box.get(i)) {
+            return self.boxes[id.0 as usize - 1].distance_to_point(p);
+        }
         if self.mesh(id).is_some() && self.containment(id, p) != Containment::Outside {
             return 0.0;
         }
@@ -283,4 +301,45 @@ impl Spatial {
     pub fn feature_sizes(&self) -> FeatureSizes {
         features::spatial(self)
     }
+}
+
+/// Where `p` is relative to the closed box `b`. Exact (coordinate comparisons).
+fn box_containment(b: &Aabb<3>, p: &[f64; 3]) -> Containment {
+    if (0..3).any(|k| p[k] < b.min[k] || p[k] > b.max[k]) {
+        Containment::Outside
+    } else if (0..3).all(|k| b.min[k] < p[k] && p[k] < b.max[k]) {
+        Containment::Inside
+    } else {
+        Containment::Boundary
+    }
+}
+
+/// Distance from `p` to the surface of box `b` (inside: to the nearest face).
+fn box_boundary_distance(b: &Aabb<3>, p: &[f64; 3]) -> f64 {
+    if (0..3).all(|k| b.min[k] <= p[k] && p[k] <= b.max[k]) {
+        (0..3)
+            .map(|k| (p[k] - b.min[k]).min(b.max[k] - p[k]))
+            .fold(f64::INFINITY, f64::min)
+    } else {
+        b.distance_to_point(p)
+    }
+}
+
+/// The point of box `b`'s surface nearest to `p`.
+fn box_closest_boundary_point(b: &Aabb<3>, p: &[f64; 3]) -> [f64; 3] {
+    let mut q: [f64; 3] = std::array::from_fn(|k| p[k].clamp(b.min[k], b.max[k]));
+    if (0..3).all(|k| b.min[k] < p[k] && p[k] < b.max[k]) {
+        // Inside: move to the nearest face.
+        let mut best = (f64::INFINITY, 0, b.min[0]);
+        for k in 0..3 {
+            for face in [b.min[k], b.max[k]] {
+                let d = (p[k] - face).abs();
+                if d < best.0 {
+                    best = (d, k, face);
+                }
+            }
+        }
+        q[best.1] = best.2;
+    }
+    q
 }
