@@ -223,14 +223,25 @@ pub(crate) fn assemble(
     }
 }
 
+/// The direction along which regions (and portals) sharing a key are ordered. Not an axis:
+/// scenes are often symmetric about axis-parallel lines (the corners of a room, a box centred
+/// in it), and two regions mirrored about such a line have centroids whose x (or y) coordinates
+/// differ only by sampling noise, so ordering by x first would swap their indices when `h`
+/// changes or an obstacle moves slightly. Along this generic direction mirrored regions are
+/// far apart; ties are broken lexicographically.
+const ORDER_DIRECTION: [f64; 3] = [1.0, 0.618_033_988_749_895, 0.381_966_011_250_105];
+
 fn lex(a: &[f64; 3], b: &[f64; 3]) -> std::cmp::Ordering {
-    a[0].total_cmp(&b[0])
+    let along = |p: &[f64; 3]| (0..3).map(|k| p[k] * ORDER_DIRECTION[k]).sum::<f64>();
+    along(a)
+        .total_cmp(&along(b))
+        .then(a[0].total_cmp(&b[0]))
         .then(a[1].total_cmp(&b[1]))
         .then(a[2].total_cmp(&b[2]))
 }
 
-/// Orders regions by adjacency set, then by centroid along the axis in which the regions of
-/// that set are most spread, and numbers them.
+/// Orders regions by adjacency set, then by centroid (see [`ORDER_DIRECTION`]), and numbers
+/// them.
 fn order_regions(
     mesh: &CellMesh,
     table: &SetTable,
@@ -271,27 +282,6 @@ fn order_regions(
             .cmp(&table.sets[b.raw.set as usize])
             .then(lex(&a.centroid, &b.centroid))
     });
-    // Within one adjacency set, number the regions along the axis in which their centroids
-    // are most spread out: two halves of a band around a pillar that differ in y but not in x
-    // keep their order when the sampling moves their centroids slightly.
-    for group in summaries.chunk_by_mut(|a, b| a.raw.set == b.raw.set) {
-        if group.len() < 2 {
-            continue;
-        }
-        let spread = |k: usize| {
-            let lo = group.iter().map(|s| s.centroid[k]).fold(f64::INFINITY, f64::min);
-            let hi = group.iter().map(|s| s.centroid[k]).fold(f64::NEG_INFINITY, f64::max);
-            hi - lo
-        };
-        let axis = (0..mesh.dim)
-            .max_by(|&a, &b| spread(a).total_cmp(&spread(b)).then(b.cmp(&a)))
-            .unwrap_or(0);
-        group.sort_by(|a, b| {
-            a.centroid[axis]
-                .total_cmp(&b.centroid[axis])
-                .then(lex(&a.centroid, &b.centroid))
-        });
-    }
     let mut region_of = vec![NONE; mesh.cells.len()];
     let mut regions = Vec::with_capacity(summaries.len());
     let mut index_in_set: BTreeMap<u32, u32> = BTreeMap::new();
@@ -433,9 +423,11 @@ fn face_components(mesh: &CellMesh, faces: &[(u32, u8)]) -> Vec<Vec<(u32, u8)>> 
     // Key: a vertex (2D) or an edge (3D) -> first face having it.
     let mut first: BTreeMap<(u32, u32), usize> = BTreeMap::new();
     for (i, &(c, k)) in faces.iter().enumerate() {
-        let (f, _) = mesh.face_array(c, k as usize);
+        let (f, n) = mesh.face_array(c, k as usize);
         let keys: Vec<(u32, u32)> = if mesh.dim == 2 {
-            f.iter().map(|&v| (v, v)).collect()
+            // Only the face's own vertices: `f[n..]` is padding (`NONE`), which every face
+            // would share.
+            f[..n].iter().map(|&v| (v, v)).collect()
         } else {
             vec![
                 (f[0].min(f[1]), f[0].max(f[1])),

@@ -17,8 +17,6 @@
 
 use std::collections::{BTreeMap, HashMap};
 
-use smallvec::{SmallVec, smallvec};
-
 use crate::mesh2::{Mesh2, NONE, next, prev, strictly_between};
 use crate::predicates::orient2d;
 use crate::tri2::{Built, Triangulation2, build_mesh};
@@ -37,7 +35,7 @@ pub struct Crossing {
 #[derive(Debug, Clone)]
 pub struct ConstrainedTriangulation2 {
     triangulation: Triangulation2,
-    pieces: Vec<SmallVec<[u32; 4]>>,
+    pieces: Vec<Vec<u32>>,
     crossings: Vec<Crossing>,
 }
 
@@ -105,11 +103,19 @@ pub fn constrained_delaunay_2d(
             });
         }
     }
+    constrain(build_mesh(points)?, segments)
+}
+
+/// Inserts `segments` (end points in range) into the Delaunay mesh `built` of the input points.
+pub(crate) fn constrain(
+    built: Built,
+    segments: &[[u32; 2]],
+) -> Result<ConstrainedTriangulation2, Error> {
     let Built {
         mesh,
         representative,
         mut to_input,
-    } = build_mesh(points)?;
+    } = built;
     let mut to_internal = vec![0u32; to_input.len()];
     for (k, &i) in to_input.iter().enumerate() {
         to_internal[i as usize] = k as u32;
@@ -123,8 +129,10 @@ pub fn constrained_delaunay_2d(
         crossing_vertices: std::collections::BTreeSet::new(),
         inputs: Vec::with_capacity(segments.len()),
         last_crossing: NONE,
+        tangled: false,
     };
-    let mut first_occurrence: BTreeMap<(u32, u32), usize> = BTreeMap::new();
+    // Looked up only, never iterated, so a hash map cannot make the result depend on its order.
+    let mut first_occurrence: HashMap<(u32, u32), usize> = HashMap::new();
     let mut repeats = Vec::new();
     for (index, s) in segments.iter().enumerate() {
         let a = to_internal[representative[s[0] as usize] as usize];
@@ -137,15 +145,15 @@ pub fn constrained_delaunay_2d(
                 problem: "both ends are the same point",
             });
         }
-        inserter.pieces.push(smallvec![a, b]);
+        inserter.pieces.push(vec![a, b]);
         inserter.inputs.push([a, b]);
         // A repeated segment shares the pieces of its first occurrence.
         match first_occurrence.entry(key(a, b)) {
-            std::collections::btree_map::Entry::Occupied(e) => {
+            std::collections::hash_map::Entry::Occupied(e) => {
                 repeats.push((index, *e.get()));
                 continue;
             }
-            std::collections::btree_map::Entry::Vacant(e) => {
+            std::collections::hash_map::Entry::Vacant(e) => {
                 e.insert(index);
             }
         }
@@ -203,7 +211,7 @@ pub fn constrained_delaunay_2d(
         to_input,
     };
     Ok(ConstrainedTriangulation2 {
-        triangulation: Triangulation2::from_mesh(&built),
+        triangulation: Triangulation2::from_built(built),
         pieces,
         crossings,
     })
@@ -217,9 +225,9 @@ fn key(a: u32, b: u32) -> (u32, u32) {
 pub(crate) struct ConstraintInserter {
     pub(crate) mesh: Mesh2,
     /// Which input segments own each constrained edge (an edge can be owned by several when
-    /// segments overlap). Only looked up, never iterated, so its order cannot leak.
-    owners: HashMap<(u32, u32), SmallVec<[u32; 2]>>,
-    pieces: Vec<SmallVec<[u32; 4]>>,
+    /// segments overlap).
+    owners: HashMap<(u32, u32), Owners>,
+    pieces: Vec<Vec<u32>>,
     crossings: Vec<Crossing>,
     /// Vertices at crossings (new, or existing ones a rounded crossing fell on), with the input
     /// segments passing through each.
@@ -229,6 +237,38 @@ pub(crate) struct ConstraintInserter {
     inputs: Vec<[u32; 2]>,
     /// The vertex made by the latest [`Self::split_at_crossing`].
     last_crossing: u32,
+    /// Set when a piece would have looped back through its own segment's chain.
+    tangled: bool,
+}
+
+/// The input segments owning one constrained edge, in the order they claimed it: usually one,
+/// so the first is stored inline and only further owners allocate.
+#[derive(Debug, Clone, Default)]
+struct Owners {
+    first: Option<u32>,
+    rest: Vec<u32>,
+}
+
+impl Owners {
+    fn contains(&self, o: u32) -> bool {
+        self.first == Some(o) || self.rest.contains(&o)
+    }
+
+    fn push(&mut self, o: u32) {
+        if self.first.is_none() {
+            self.first = Some(o);
+        } else {
+            self.rest.push(o);
+        }
+    }
+
+    fn iter(&self) -> impl Iterator<Item = u32> + '_ {
+        self.first.into_iter().chain(self.rest.iter().copied())
+    }
+
+    fn to_vec(&self) -> Vec<u32> {
+        self.iter().collect()
+    }
 }
 
 /// What the walk along a segment found first.
@@ -261,6 +301,9 @@ impl ConstraintInserter {
         // detours as vertices.
         let mut steiner_budget = self.mesh.pts.len() + 16;
         while let Some((a, b)) = work.pop() {
+            if self.tangled {
+                break;
+            }
             if a == b {
                 continue;
             }
@@ -297,7 +340,11 @@ impl ConstraintInserter {
                     self.constrain(owner, a, v);
                 }
                 Obstruction::Constraint(u, w) => {
-                    let others = self.owners.get(&key(u, w)).cloned().unwrap_or_default();
+                    let others = self
+                        .owners
+                        .get(&key(u, w))
+                        .map(Owners::to_vec)
+                        .unwrap_or_default();
                     let genuine = others.iter().any(|&o| {
                         o != owner
                             && self.inputs_cross(owner, o)
@@ -347,6 +394,11 @@ impl ConstraintInserter {
                     }
                 }
             }
+        }
+        if self.tangled {
+            return Err(Error::TangledConstraints {
+                index: owner as usize,
+            });
         }
         Ok(())
     }
@@ -502,6 +554,12 @@ impl ConstraintInserter {
             return;
         }
         let chain = &mut self.pieces[owner as usize];
+        if chain.contains(&v) {
+            // The piece would loop back through a vertex of its own segment: rounded crossing
+            // points have bent the pieces too far for the segments to be resolved.
+            self.tangled = true;
+            return;
+        }
         for i in 0..chain.len().saturating_sub(1) {
             if (chain[i], chain[i + 1]) == (a, b) {
                 chain.insert(i + 1, v);
@@ -521,7 +579,7 @@ impl ConstraintInserter {
 
     fn record_owner(&mut self, owner: u32, a: u32, b: u32) {
         let owners = self.owners.entry(key(a, b)).or_default();
-        if !owners.contains(&owner) {
+        if !owners.contains(owner) {
             owners.push(owner);
         }
     }
@@ -560,15 +618,15 @@ impl ConstraintInserter {
                     for y in x + 1..ends.len() {
                         let (p, q) = (ends[x], ends[y]);
                         if let Some(owners) = self.owners.remove(&key(p, q)) {
-                            for &o in &owners {
+                            for o in owners.iter() {
                                 self.split_piece(o, p, q, i);
                                 self.pass_through(o, i);
                             }
                             for half in [key(p, i), key(i, q)] {
-                                self.owners
-                                    .entry(half)
-                                    .or_default()
-                                    .extend(owners.iter().copied());
+                                let entry = self.owners.entry(half).or_default();
+                                for o in owners.iter() {
+                                    entry.push(o);
+                                }
                             }
                         }
                     }
@@ -603,6 +661,11 @@ impl ConstraintInserter {
             let hi = pa[k].max(pb[k]).min(pu[k].max(pw[k]));
             if lo <= hi {
                 x[k] = x[k].clamp(lo, hi);
+            }
+            // A coordinate too small for the exact predicates (see `check_coordinate`) is rounded
+            // to zero, which lies in the box too: its bounds are zero or at least that large.
+            if x[k].abs() < crate::predicates::MIN_COORDINATE {
+                x[k] = 0.0;
             }
         }
         Ok(x)

@@ -33,6 +33,7 @@
 #![deny(missing_docs)]
 
 mod cdt;
+mod dc2;
 pub mod exact;
 mod filter3;
 mod incremental3;

@@ -23,7 +23,7 @@ pub(crate) const GHOST: u32 = u32::MAX;
 /// No triangle / no vertex.
 pub(crate) const NONE: u32 = u32::MAX;
 /// Marks the vertex triple of a deleted triangle slot.
-const DEAD: u32 = u32::MAX - 1;
+pub(crate) const DEAD: u32 = u32::MAX - 1;
 
 /// Where a walk from a hint ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -91,6 +91,78 @@ pub(crate) struct Mesh2 {
     link_ghost: u32,
 }
 
+/// Arrays for building the mesh of `n` points, allocated up front (by whichever thread should
+/// own them).
+#[derive(Debug, Default)]
+pub(crate) struct Storage {
+    /// Triangle slots (about `2n`).
+    pub(crate) tri: Vec<Tri>,
+    /// Points in insertion order.
+    pub(crate) pts: Vec<[f64; 2]>,
+    /// Vertex-to-triangle map.
+    pub(crate) vt: Vec<u32>,
+    /// Insertion scratch, one entry per vertex.
+    pub(crate) link: Vec<u32>,
+    /// Mesh vertex → input index.
+    pub(crate) to_input: Vec<u32>,
+    /// Input index → representative.
+    pub(crate) representative: Vec<u32>,
+}
+
+impl Storage {
+    /// Room for a mesh of `n` points.
+    pub(crate) fn with_capacity(n: usize) -> Self {
+        Self::with_room(n, n)
+    }
+
+    /// Room for a mesh of `n` points whose slot, point, vertex-to-triangle and vertex-to-input
+    /// arrays will later be extended to `room` points.
+    pub(crate) fn with_room(n: usize, room: usize) -> Self {
+        Storage {
+            tri: Vec::with_capacity(2 * room + room / 32 + 64),
+            pts: Vec::with_capacity(room),
+            vt: Vec::with_capacity(room),
+            link: Vec::with_capacity(n),
+            to_input: Vec::with_capacity(room),
+            representative: Vec::with_capacity(n),
+        }
+    }
+}
+
+impl Tri {
+    /// A triangle slot with vertices `v`, neighbours `n`, no constraints and a clear mark.
+    #[inline]
+    pub(crate) fn new(v: [u32; 3], n: [u32; 3]) -> Self {
+        Tri {
+            v,
+            n,
+            mark: 0,
+            c: 0,
+        }
+    }
+
+    /// This slot with vertex ids raised by `vo` and neighbour ids by `so` (free slots and the
+    /// ghost vertex stay as they are), for moving a mesh's slots into a larger array.
+    #[inline]
+    pub(crate) fn shifted(&self, vo: u32, so: u32) -> Self {
+        if self.v[0] == DEAD {
+            return *self;
+        }
+        Tri {
+            v: self.v.map(|x| if x == GHOST { GHOST } else { x + vo }),
+            n: self.n.map(|x| x + so),
+            mark: self.mark,
+            c: self.c,
+        }
+    }
+
+    /// A free (deleted) slot.
+    #[inline]
+    pub(crate) fn dead() -> Self {
+        Tri::new([DEAD; 3], [NONE; 3])
+    }
+}
+
 #[derive(Debug, Clone, Copy)]
 struct Boundary {
     /// Edge start and end, counter-clockwise as seen from inside the cavity.
@@ -129,13 +201,29 @@ pub(crate) fn strictly_between(a: &[f64; 2], b: &[f64; 2], p: &[f64; 2]) -> bool
 
 impl Mesh2 {
     /// A mesh of one counter-clockwise triangle `a, b, c` of `pts` and its three ghosts.
-    pub(crate) fn new(pts: Vec<[f64; 2]>, a: u32, b: u32, c: u32) -> Self {
+    ///
+    /// The slot, vertex-to-triangle and link arrays are taken from `storage` (their capacity is
+    /// kept, so a caller can decide which thread allocates the large arrays).
+    pub(crate) fn new_in(
+        pts: Vec<[f64; 2]>,
+        a: u32,
+        b: u32,
+        c: u32,
+        storage: &mut Storage,
+    ) -> Self {
         debug_assert!(orient2d(&pts[a as usize], &pts[b as usize], &pts[c as usize]) > 0.0);
         let n = pts.len();
+        let mut tri = std::mem::take(&mut storage.tri);
+        tri.clear();
+        let mut vt = std::mem::take(&mut storage.vt);
+        vt.clear();
+        vt.resize(n, NONE);
+        let mut link = std::mem::take(&mut storage.link);
+        link.clear();
         let mut m = Mesh2 {
             pts,
-            tri: Vec::with_capacity(2 * n + 8),
-            vt: vec![NONE; n],
+            tri,
+            vt,
             free: Vec::new(),
             live: 0,
             last: 0,
@@ -145,7 +233,7 @@ impl Mesh2 {
             stack: Vec::new(),
             cavity: Vec::new(),
             boundary: Vec::new(),
-            link: vec![NONE; n],
+            link,
             link_ghost: NONE,
         };
         // t0 = [a, b, c]; ghosts on the reversed edges: g0 on (c, b), g1 on (a, c), g2 on (b, a).
@@ -163,6 +251,46 @@ impl Mesh2 {
         m.vt[c as usize] = t0;
         m.last = t0;
         m
+    }
+
+    /// A mesh from finished parts: `tri` holds live slots and the free slots listed in `free`
+    /// (`[DEAD; 3]`), without constraints, with marks no larger than `generation`; `vt[v]` is a
+    /// live triangle incident to each vertex `v` or `NONE`; `last` is a live finite triangle.
+    pub(crate) fn from_parts(
+        pts: Vec<[f64; 2]>,
+        tri: Vec<Tri>,
+        vt: Vec<u32>,
+        free: Vec<u32>,
+        generation: u32,
+        last: u32,
+    ) -> Self {
+        let live = tri.len() - free.len();
+        Mesh2 {
+            pts,
+            tri,
+            vt,
+            free,
+            live,
+            last,
+            has_constraints: false,
+            rng: 0x9e37_79b9,
+            generation,
+            stack: Vec::new(),
+            cavity: Vec::new(),
+            boundary: Vec::new(),
+            link: Vec::new(),
+            link_ghost: NONE,
+        }
+    }
+
+    /// The latest cavity-search generation (every mark is at most this).
+    pub(crate) fn generation(&self) -> u32 {
+        self.generation
+    }
+
+    /// The free slots.
+    pub(crate) fn free_slots(&self) -> &[u32] {
+        &self.free
     }
 
     pub(crate) fn alloc(&mut self, v: [u32; 3]) -> u32 {
@@ -198,17 +326,6 @@ impl Mesh2 {
     #[inline]
     pub(crate) fn is_ghost(&self, t: u32) -> bool {
         self.tri[t as usize].v[2] == GHOST
-    }
-
-    /// Number of live finite triangles.
-    pub(crate) fn finite_count(&self) -> usize {
-        self.live - self.ghost_count()
-    }
-
-    fn ghost_count(&self) -> usize {
-        (0..self.tri.len() as u32)
-            .filter(|&t| self.is_alive(t) && self.is_ghost(t))
-            .count()
     }
 
     /// Position of vertex `v` in triangle `t`.
@@ -438,6 +555,10 @@ impl Mesh2 {
             let t = self.cavity[idx];
             self.release(t);
         }
+        // The per-vertex link scratch is sized on first use (finished meshes do not carry it).
+        if self.link.len() < self.pts.len() {
+            self.link.resize(self.pts.len(), NONE);
+        }
         // One new triangle per boundary edge (u, w): [u, w, p], rotated to keep a ghost last.
         for bi in 0..self.boundary.len() {
             let b = self.boundary[bi];
@@ -530,11 +651,6 @@ impl Mesh2 {
         let nb = self.tri[t as usize].n[k];
         let kn = self.neighbor_index(nb, t);
         self.tri[nb as usize].c |= 1 << kn;
-    }
-
-    /// Iterates over live finite triangle ids.
-    pub(crate) fn finite_triangles(&self) -> impl Iterator<Item = u32> + '_ {
-        (0..self.tri.len() as u32).filter(move |&t| self.is_alive(t) && !self.is_ghost(t))
     }
 
     /// Replaces the two triangles on either side of the edge `k` of `t` by the two triangles on the
@@ -647,15 +763,20 @@ impl Mesh2 {
         Ok(())
     }
 
-    /// Number of live slots (for sizing per-triangle arrays).
-    pub(crate) fn slots(&self) -> usize {
-        self.tri.len()
+    /// Takes the points and triangle slots, dropping everything else.
+    pub(crate) fn into_parts(self) -> (Vec<[f64; 2]>, Vec<Tri>, Vec<u32>) {
+        (self.pts, self.tri, self.vt)
     }
 
     /// Restores the (constrained) Delaunay property by Lawson flips, starting from the edges
     /// given as vertex pairs. Constrained and hull edges are never flipped.
     pub(crate) fn legalize(&mut self, mut stack: Vec<(u32, u32)>) {
         while let Some((a, b)) = stack.pop() {
+            // Hull edges (to the ghost vertex, as a point inserted beyond the hull leaves on its
+            // cavity boundary) are never flipped.
+            if a == GHOST || b == GHOST {
+                continue;
+            }
             let Some((t, k)) = self.find_edge(a, b) else {
                 continue;
             };
@@ -675,14 +796,13 @@ impl Mesh2 {
     pub(crate) fn pop_point(&mut self) {
         self.pts.pop();
         self.vt.pop();
-        self.link.pop();
+        self.link.truncate(self.pts.len());
     }
 
     /// Appends a point that is not yet a vertex, returning its id.
     pub(crate) fn push_point(&mut self, p: [f64; 2]) -> u32 {
         self.pts.push(p);
         self.vt.push(NONE);
-        self.link.push(NONE);
         (self.pts.len() - 1) as u32
     }
 }

@@ -44,8 +44,62 @@ impl SplitMix64 {
 /// Bits per axis of the 2D curve: 65 536² cells is ample for any point count we index.
 const BITS_2D: u32 = 16;
 
-/// Position on the 2D Hilbert curve of order 16 of the cell `(x, y)` (each below 2^16).
-fn hilbert_2d(mut x: u32, mut y: u32) -> u64 {
+/// Hilbert curve digits for four levels at once: entry `state << 8 | x4 << 4 | y4` (the next
+/// four bits of each coordinate, most significant first) holds the four base-4 digits in its
+/// low byte and the orientation after them in bits 8–9. The orientation is which of the
+/// curve's two reflections (swap the axes, complement both) apply to the remaining bits; they
+/// commute, so two bits describe it. Built from the bit-at-a-time recurrence of [`hilbert_2d_bits`].
+const HILBERT_TABLE: [u16; 1024] = {
+    let mut table = [0u16; 1024];
+    let mut i = 0;
+    while i < 1024 {
+        let (mut swap, mut flip) = (i >> 9 & 1 == 1, i >> 8 & 1 == 1);
+        let (x4, y4) = ((i >> 4) & 15, i & 15);
+        let mut digits = 0u16;
+        let mut level = 4;
+        while level > 0 {
+            level -= 1;
+            let (bx, by) = ((x4 >> level) & 1, (y4 >> level) & 1);
+            let (mut tx, mut ty) = if swap { (by, bx) } else { (bx, by) };
+            if flip {
+                tx ^= 1;
+                ty ^= 1;
+            }
+            digits = (digits << 2) | (((3 * tx) ^ ty) as u16);
+            if ty == 0 {
+                if tx == 1 {
+                    flip = !flip;
+                }
+                swap = !swap;
+            }
+        }
+        table[i] = digits | ((swap as u16) << 9) | ((flip as u16) << 8);
+        i += 1;
+    }
+    table
+};
+
+/// Position on the 2D Hilbert curve of order 16 of the cell `(x, y)` (each below 2^16), four
+/// levels per table look-up.
+#[inline]
+fn hilbert_2d(x: u32, y: u32) -> u64 {
+    let mut state = 0usize;
+    let mut d: u64 = 0;
+    let mut shift = BITS_2D;
+    while shift > 0 {
+        shift -= 4;
+        let cell = (((x >> shift) & 15) << 4 | ((y >> shift) & 15)) as usize;
+        let entry = HILBERT_TABLE[state << 8 | cell];
+        d = (d << 8) | u64::from(entry & 0xff);
+        state = usize::from(entry >> 8);
+    }
+    d
+}
+
+/// Position on the 2D Hilbert curve of order 16 of the cell `(x, y)`, one bit per step: the
+/// reference recurrence (the `xy2d` of the classic formulation).
+#[cfg_attr(not(test), allow(dead_code))]
+fn hilbert_2d_bits(mut x: u32, mut y: u32) -> u64 {
     let mut d: u64 = 0;
     let mut s: u32 = 1 << (BITS_2D - 1);
     while s > 0 {
@@ -124,6 +178,7 @@ fn quantizer(lo: f64, hi: f64, levels: f64) -> impl Fn(f64) -> u32 {
 }
 
 /// Hilbert keys of `points` relative to their bounding box.
+#[cfg(test)]
 pub(crate) fn hilbert_keys_2d(points: &[[f64; 2]]) -> Vec<u64> {
     let (lo, hi) = bounding_box(points);
     let levels = f64::from(1u32 << BITS_2D);
@@ -179,7 +234,7 @@ pub(crate) fn brio_order(keys: &[u64], seed: u64) -> Vec<u32> {
     items.into_iter().map(|(_, i)| i).collect()
 }
 
-fn multiscale_sort(items: &mut [(u64, u32)]) {
+fn multiscale_sort<T: Ord + Send>(items: &mut [T]) {
     let mut end = items.len();
     // Iterate instead of recursing: sort the tail of each round, then shrink to its head.
     while end > 0 {
@@ -200,8 +255,28 @@ fn multiscale_sort(items: &mut [(u64, u32)]) {
 }
 
 /// The insertion order finer uses for a 2D point set: BRIO rounds along a Hilbert curve.
+///
+/// The same order as [`brio_order`] of the Hilbert keys, computed on packed `key << 32 | index`
+/// words (a 2D key has 32 bits), which halves the memory traffic of the shuffle and the sorts.
 pub fn insertion_order_2d(points: &[[f64; 2]]) -> Vec<u32> {
-    brio_order(&hilbert_keys_2d(points), 0x005e_ed2d)
+    let (lo, hi) = bounding_box(points);
+    let levels = f64::from(1u32 << BITS_2D);
+    let qx = quantizer(lo[0], hi[0], levels);
+    let qy = quantizer(lo[1], hi[1], levels);
+    let word = |(i, p): (usize, &[f64; 2])| (hilbert_2d(qx(p[0]), qy(p[1])) << 32) | i as u64;
+    let mut items: Vec<u64> = if points.len() >= PARALLEL_THRESHOLD {
+        points.par_iter().enumerate().map(word).collect()
+    } else {
+        points.iter().enumerate().map(word).collect()
+    };
+    let n = items.len();
+    let mut rng = SplitMix64::new(0x005e_ed2d ^ (n as u64).wrapping_mul(0x2545_f491_4f6c_dd1d));
+    for i in (1..n).rev() {
+        let j = rng.below(i + 1);
+        items.swap(i, j);
+    }
+    multiscale_sort(&mut items);
+    items.into_iter().map(|w| w as u32).collect()
 }
 
 /// The insertion order finer uses for a 3D point set: BRIO rounds along a Hilbert curve.
@@ -231,6 +306,24 @@ mod tests {
     }
 
     #[test]
+    fn table_hilbert_equals_the_bitwise_recurrence() {
+        let mut rng = SplitMix64::new(9);
+        for _ in 0..100_000 {
+            let (x, y) = (rng.below(1 << 16) as u32, rng.below(1 << 16) as u32);
+            assert_eq!(hilbert_2d(x, y), hilbert_2d_bits(x, y), "{x} {y}");
+        }
+        for (x, y) in [
+            (0, 0),
+            (65535, 0),
+            (0, 65535),
+            (65535, 65535),
+            (12345, 54321),
+        ] {
+            assert_eq!(hilbert_2d(x, y), hilbert_2d_bits(x, y));
+        }
+    }
+
+    #[test]
     fn hilbert_3d_has_unit_steps_on_a_small_grid() {
         let n = 4u32;
         let shift = 21 - 2;
@@ -250,6 +343,18 @@ mod tests {
         let mut keys: Vec<u64> = cells.iter().map(|c| c.0).collect();
         keys.dedup();
         assert_eq!(keys.len(), 64);
+    }
+
+    #[test]
+    fn packed_2d_order_equals_the_generic_brio_order() {
+        let mut rng = SplitMix64::new(5);
+        for n in [0usize, 1, 7, 100, 70_000] {
+            let pts: Vec<[f64; 2]> = (0..n)
+                .map(|_| [rng.next_u64() as f64, (rng.next_u64() % 64) as f64])
+                .collect();
+            let generic = brio_order(&hilbert_keys_2d(&pts), 0x005e_ed2d);
+            assert_eq!(insertion_order_2d(&pts), generic);
+        }
     }
 
     #[test]

@@ -226,3 +226,145 @@ fn bad_constraints_are_errors() {
     );
     assert!(err.to_string().contains("same point"));
 }
+
+/// Fuzzer find: a rounded crossing point of two segments landed outside the convex hull, and
+/// legalizing after its insertion looked up the hull edges to the ghost vertex (index out of
+/// bounds).
+#[test]
+fn regression_crossing_point_outside_the_hull() {
+    let points: Vec<[f64; 2]> = vec![
+        [1.393796574908164e42, 4.699999999999999],
+        [7.174648137343064e-43, 1.2000000000000002],
+        [0.2, -10.700000000000001],
+        [0.0, 1.0],
+        [0.0, 0.4],
+        [1.2000000000000002, 1.1],
+        [1.5, 7.174648137343064e-43],
+        [0.30000000000000004, -2.1999999999999993],
+        [0.2, 4.699999999999999],
+        [7.174648137343064e-43, 0.30000000000000004],
+        [1.393796574908164e42, 0.1],
+        [0.0, 0.0],
+        [0.0, 0.0],
+        [0.0, 0.0],
+        [0.0, 1.393796574908164e42],
+        [0.0, 7.174648137343064e-43],
+        [1.3, 1.393796574908164e42],
+        [0.6000000000000001, 0.0],
+        [0.2, -8.7],
+        [0.0, 0.0],
+        [1.0, 0.5],
+        [0.1, 0.5],
+        [1.3, 0.8],
+        [-1.0, 1.0],
+        [0.1, 0.0],
+    ];
+    let segments = [
+        [16, 10],
+        [3, 1],
+        [0, 20],
+        [7, 17],
+        [18, 8],
+        [15, 18],
+        [19, 8],
+        [2, 0],
+    ];
+    let cdt = constrained_delaunay_2d(&points, &segments).unwrap();
+    cdt.triangulation().validate().unwrap();
+    check_pieces(&cdt, &segments);
+}
+
+/// Fuzzer find: with coordinates from 1e-43 to 1e42 the rounded crossing points bend a long
+/// segment's pieces so far that its chain looped back through its own start vertex, leaving a
+/// piece that was not a constrained edge. Such input must give a valid result or the typed
+/// `TangledConstraints` error, never a wrong triangulation.
+#[test]
+fn regression_pieces_bent_into_a_loop() {
+    let points: Vec<[f64; 2]> = vec![
+        [1.2000000000000002, 5.68515625],
+        [1.0, 0.0],
+        [0.4, 1.2000000000000002],
+        [1.1, 1.5],
+        [7.174648137343064e-43, 0.30000000000000004],
+        [1.393796574908164e42, 25.599609375],
+        [-12.8, 0.0],
+        [0.0, 7.174648137343064e-43],
+        [1.3, 1.393796574908164e42],
+        [0.0, 0.30000000000000004],
+        [0.2, 0.000390625],
+        [1.0, 1.5],
+    ];
+    let segments = [[7, 8], [5, 9], [11, 6], [9, 3], [0, 4], [10, 3], [2, 1]];
+    match constrained_delaunay_2d(&points, &segments) {
+        Ok(cdt) => {
+            cdt.triangulation().validate().unwrap();
+            check_pieces(&cdt, &segments);
+        }
+        Err(e) => assert!(matches!(e, Error::TangledConstraints { .. }), "{e}"),
+    }
+}
+
+/// Fuzzer find: crossings of segments among points spread from 1e-43 to 1e42 were rounded to
+/// points with coordinates like 1e-127, below the range where the predicates are exact; an
+/// inexact in-circle test then left an unconstrained edge that was not (perturbed) Delaunay.
+/// Such coordinates are now rounded to zero.
+#[test]
+fn regression_extreme_spread_stays_delaunay() {
+    let points: Vec<[f64; 2]> = vec![
+        [1.393796574908164e42, 4.699999999999999],
+        [0.0, -1.0],
+        [0.0, 7.174648137343064e-43],
+        [1.393796574908164e42, 7.174648137343064e-43],
+        [7.174648137343064e-43, 0.30000000000000004],
+        [1.393796574908164e42, 0.1],
+        [0.0, 0.0],
+        [0.0, 7.174648137343064e-43],
+        [1.3, 7.174648137343064e-43],
+        [0.2, -8.7],
+        [0.5, 1.3],
+        [1.0, 1.4000000000000001],
+    ];
+    let segments = [
+        [6, 3],
+        [6, 5],
+        [0, 9],
+        [7, 10],
+        [2, 8],
+        [4, 11],
+        [4, 1],
+        [9, 11],
+        [9, 4],
+    ];
+    for k in 1..=segments.len() {
+        match constrained_delaunay_2d(&points, &segments[..k]) {
+            Ok(cdt) => {
+                let t = cdt.triangulation();
+                t.validate().unwrap();
+                check_pieces(&cdt, &segments[..k]);
+                for p in t.points() {
+                    for &x in p {
+                        assert!(finer_triangulate::predicates::check_coordinate(x).is_ok());
+                    }
+                }
+            }
+            Err(e) => assert!(matches!(e, Error::TangledConstraints { .. }), "{e}"),
+        }
+    }
+}
+
+#[test]
+fn same_input_same_output() {
+    // Crossing segments over random points: the result (arrays, pieces, crossings) must not
+    // depend on anything but the input, such as hash-map seeds.
+    let points = common::uniform_2d(400, 5);
+    let segments: Vec<[u32; 2]> = (0..60u32).map(|i| [i, 399 - i]).collect();
+    let a = constrained_delaunay_2d(&points, &segments).unwrap();
+    let b = constrained_delaunay_2d(&points, &segments).unwrap();
+    assert!(!a.crossings().is_empty());
+    assert_eq!(a.triangulation().triangles(), b.triangulation().triangles());
+    assert_eq!(a.triangulation().points(), b.triangulation().points());
+    assert_eq!(a.crossings(), b.crossings());
+    for i in 0..segments.len() {
+        assert_eq!(a.pieces(i), b.pieces(i));
+    }
+}
