@@ -11,7 +11,11 @@ thread_local! {
     static SCENE: std::cell::RefCell<Option<finer_jointcover::scene::Scene>> = const { std::cell::RefCell::new(None) };
 }
 
-fn distance(s: &finer_jointcover::scene::Scene, o: finer_jointcover::scene::ObstacleId, p: &[f64; 3]) -> f64 {
+fn distance(
+    s: &finer_jointcover::scene::Scene,
+    o: finer_jointcover::scene::ObstacleId,
+    p: &[f64; 3],
+) -> f64 {
     match &s.geometry {
         finer_jointcover::scene::Geometry::Spatial(g) => g.distance(o, p),
         _ => 0.0,
@@ -24,11 +28,14 @@ fn dist(a: &[f64; 3], b: &[f64; 3]) -> f64 {
 
 fn circumcenter(p: &[[f64; 3]]) -> [f64; 3] {
     // Solve 2 (p_i - p_0) . x = |p_i|^2 - |p_0|^2 by Cramer's rule.
-    let a: Vec<[f64; 3]> = (1..4).map(|i| std::array::from_fn(|k| 2.0 * (p[i][k] - p[0][k]))).collect();
+    let a: Vec<[f64; 3]> = (1..4)
+        .map(|i| std::array::from_fn(|k| 2.0 * (p[i][k] - p[0][k])))
+        .collect();
     let n2 = |q: &[f64; 3]| q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
     let b: Vec<f64> = (1..4).map(|i| n2(&p[i]) - n2(&p[0])).collect();
     let det3 = |m: &[[f64; 3]; 3]| {
-        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
             + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
     };
     let m = [a[0], a[1], a[2]];
@@ -64,7 +71,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // resolution divided by FACTOR (default 1) and compared with the first. A bare number
     // means the first scene at that factor.
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let first = args.first().cloned().unwrap_or_else(|| "box-room-3d".into());
+    let first = args
+        .first()
+        .cloned()
+        .unwrap_or_else(|| "box-room-3d".into());
     let first_name = first.split('@').next().unwrap_or(&first).to_string();
     let base_scene = load(&first_name)?;
     let h = default_resolution(&base_scene);
@@ -89,7 +99,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for (name, f) in &items {
         let scene = load(name)?;
         SCENE.with(|s| *s.borrow_mut() = Some(scene.clone()));
-        let c = decompose(&scene, &DecomposeOptions { resolution: Some(h / f) })?;
+        let c = decompose(
+            &scene,
+            &DecomposeOptions {
+                resolution: Some(h / f),
+            },
+        )?;
         println!(
             "{name}@{f} h = {:.4}: {} regions, {} portals, {} points, {} cells, {:.2}s",
             c.resolution,
@@ -144,11 +159,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         for p in &c.portals {
             let x = &c.regions[p.regions[0].0 as usize].label.obstacles;
             let y = &c.regions[p.regions[1].0 as usize].label.obstacles;
-            let diff = x.iter().filter(|o| !y.contains(o)).count() + y.iter().filter(|o| !x.contains(o)).count();
+            let diff = x.iter().filter(|o| !y.contains(o)).count()
+                + y.iter().filter(|o| !x.contains(o)).count();
             let mark = if diff >= 2 { "[J] " } else { "" };
             let a = format!("{mark}{}", name_set(c, p.regions[0].0 as usize));
             let b = name_set(c, p.regions[1].0 as usize);
-            
+
             m.entry((a, b)).or_default().push(format!(
                 "{} faces w {:.2} at ({:.2},{:.2},{:.2})",
                 p.faces.len(),
@@ -199,7 +215,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             match p.get(k) {
                 None => println!("  portal only {}: {} -- {}: {:?}", factors[0], k.0, k.1, v),
                 Some(w) if w.len() != v.len() => {
-                    println!("  portal count {} vs {}: {} -- {}: {:?} / {:?}", v.len(), w.len(), k.0, k.1, v, w)
+                    println!(
+                        "  portal count {} vs {}: {} -- {}: {:?} / {:?}",
+                        v.len(),
+                        w.len(),
+                        k.0,
+                        k.1,
+                        v,
+                        w
+                    )
                 }
                 _ => {}
             }
@@ -230,11 +254,38 @@ pub fn dump_small(c: &JointCover, max_cells: usize) {
                 let owners: Vec<u32> = c.mesh.owners(v).iter().map(|o| o.0).collect();
                 println!("   v{v} ({:.4},{:.4},{:.4}) {:?}", p[0], p[1], p[2], owners);
             }
-            let p: Vec<[f64; 3]> = c.mesh.vertices(x).iter().map(|&v| c.mesh.points[v as usize]).collect();
+            let p: Vec<[f64; 3]> = c
+                .mesh
+                .vertices(x)
+                .iter()
+                .map(|&v| c.mesh.points[v as usize])
+                .collect();
             let cc = circumcenter(&p);
             let r = dist(&cc, &p[0]);
-            let ds: Vec<String> = c.obstacles.iter().map(|o| format!("{}:{:.4}", o.id.0, SCENE.with(|s| s.borrow().as_ref().map(|s| distance(s, o.id, &cc)).unwrap_or(0.0)) - r)).collect();
-            println!("   circumcenter ({:.4},{:.4},{:.4}) R {:.4}; obstacle distance - R: {}", cc[0], cc[1], cc[2], r, ds.join(" "));
+            let ds: Vec<String> = c
+                .obstacles
+                .iter()
+                .map(|o| {
+                    format!(
+                        "{}:{:.4}",
+                        o.id.0,
+                        SCENE.with(|s| s
+                            .borrow()
+                            .as_ref()
+                            .map(|s| distance(s, o.id, &cc))
+                            .unwrap_or(0.0))
+                            - r
+                    )
+                })
+                .collect();
+            println!(
+                "   circumcenter ({:.4},{:.4},{:.4}) R {:.4}; obstacle distance - R: {}",
+                cc[0],
+                cc[1],
+                cc[2],
+                r,
+                ds.join(" ")
+            );
             for &nb in &c.mesh.neighbors[x as usize] {
                 if nb == u32::MAX {
                     continue;
@@ -291,11 +342,14 @@ pub fn dump_diagonal(c: &JointCover) {
                     format!("({:.3},{:.3},{:.3}){:?}", q[0], q[1], q[2], o)
                 })
                 .collect();
-            let balls: Vec<u32> = c.mesh.ball_contacts(cell).iter().map(|o| o.0).collect();
-            println!("      {cell}: {} ball {:?}", p.join(" "), balls);
+            println!("      {cell}: {}", p.join(" "));
         }
         let xv = c.mesh.vertices(x).to_vec();
-        let shared: Vec<u32> = xv.iter().copied().filter(|v| c.mesh.vertices(y).contains(v)).collect();
+        let shared: Vec<u32> = xv
+            .iter()
+            .copied()
+            .filter(|v| c.mesh.vertices(y).contains(v))
+            .collect();
         for i in 0..3 {
             let (a, b) = (shared[i], shared[(i + 1) % 3]);
             println!("      ring around {a}-{b}: {}", ring(c, x, a, b));
@@ -309,7 +363,11 @@ fn ring(c: &JointCover, start: u32, a: u32, b: u32) -> String {
     let mut prev = u32::MAX;
     for _ in 0..64 {
         let r = c.region_of[cur as usize];
-        out.push(if r == u32::MAX { "OBST".to_string() } else { name_set(c, r as usize) });
+        out.push(if r == u32::MAX {
+            "OBST".to_string()
+        } else {
+            name_set(c, r as usize)
+        });
         let v = c.mesh.vertices(cur);
         let mut next = u32::MAX;
         for k in 0..4 {
@@ -344,21 +402,46 @@ pub fn margins(c: &JointCover) {
             if c.region_of[x as usize] != i as u32 {
                 continue;
             }
-            let p: Vec<[f64; 3]> = c.mesh.vertices(x).iter().map(|&v| c.mesh.points[v as usize]).collect();
+            let p: Vec<[f64; 3]> = c
+                .mesh
+                .vertices(x)
+                .iter()
+                .map(|&v| c.mesh.points[v as usize])
+                .collect();
             let cc = circumcenter(&p);
             let mut ds: Vec<(f64, u32)> = c
                 .obstacles
                 .iter()
-                .map(|o| (SCENE.with(|s| s.borrow().as_ref().map(|s| distance(s, o.id, &cc)).unwrap_or(0.0)), o.id.0))
+                .map(|o| {
+                    (
+                        SCENE.with(|s| {
+                            s.borrow()
+                                .as_ref()
+                                .map(|s| distance(s, o.id, &cc))
+                                .unwrap_or(0.0)
+                        }),
+                        o.id.0,
+                    )
+                })
                 .collect();
             ds.sort_by(|a, b| a.0.total_cmp(&b.0));
             let k = r.label.obstacles.len();
             let spread = ds[k - 1].0 - ds[0].0;
-            let margin = ds.get(k).map(|d| d.0 - ds[k - 1].0).unwrap_or(f64::INFINITY);
+            let margin = ds
+                .get(k)
+                .map(|d| d.0 - ds[k - 1].0)
+                .unwrap_or(f64::INFINITY);
             let line = format!(
                 "at ({:.2},{:.2},{:.2}) R {:.3} spread {:.3} margin {:.3} (next {})",
-                cc[0], cc[1], cc[2], ds[0].0, spread, margin,
-                ds.get(k).map(|d| c.obstacles[d.1 as usize - 1].name.clone()).unwrap_or_default()
+                cc[0],
+                cc[1],
+                cc[2],
+                ds[0].0,
+                spread,
+                margin,
+                ds.get(k)
+                    .map(|d| c.obstacles[d.1 as usize - 1].name.clone())
+                    .unwrap_or_default()
             );
             if best.as_ref().is_none_or(|b| margin > b.0) {
                 best = Some((margin, line));

@@ -1,54 +1,114 @@
-//! Compares region labels and portals of the bundled 2D scenes at h, h/2, h/4.
+//! Compares region labels, portal label pairs (as a multiset) and `G_A` of the bundled scenes
+//! at the default resolution `h` and at `h / f` (development aid).
+//!
+//! `cargo run --release -p finer-jointcover --example stability -- [SCENE ...] [--base B] [--f F ...]`
+//! (compares h / B with h / (B F) for each F; `h` the default resolution)
 use std::collections::BTreeSet;
-fn signature(c: &finer_jointcover::JointCover) -> (BTreeSet<String>, BTreeSet<(String, String)>) {
+
+use finer_jointcover::{DecomposeOptions, JointCover, decompose, default_resolution};
+
+type Signature = (BTreeSet<String>, Vec<(String, String)>, Vec<Vec<u32>>);
+
+fn signature(c: &JointCover) -> Signature {
     let labels = c.regions.iter().map(|r| r.label.to_string()).collect();
-    let portals = c
+    let mut portals: Vec<(String, String)> = c
         .portals
         .iter()
         .map(|p| {
-            (
-                c.regions[p.regions[0].0 as usize].label.to_string(),
-                c.regions[p.regions[1].0 as usize].label.to_string(),
-            )
+            let a = c.regions[p.regions[0].0 as usize].label.to_string();
+            let b = c.regions[p.regions[1].0 as usize].label.to_string();
+            if a <= b { (a, b) } else { (b, a) }
         })
         .collect();
-    (labels, portals)
+    portals.sort();
+    let graph = c
+        .obstacle_graph
+        .simplices
+        .iter()
+        .map(|s| s.iter().map(|o| o.0).collect())
+        .collect();
+    (labels, portals, graph)
 }
+
+fn multiset_diff(a: &[(String, String)], b: &[(String, String)]) -> Vec<String> {
+    let count = |v: &[(String, String)], k: &(String, String)| v.iter().filter(|x| *x == k).count();
+    let keys: BTreeSet<&(String, String)> = a.iter().chain(b).collect();
+    keys.into_iter()
+        .filter(|k| count(a, k) != count(b, k))
+        .map(|k| format!("{}--{} {}v{}", k.0, k.1, count(a, k), count(b, k)))
+        .collect()
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    for (name, _) in finer_jointcover::bundled::SCENES {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut names: Vec<String> = Vec::new();
+    let mut factors: Vec<f64> = Vec::new();
+    let mut base_factor = 1.0;
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        if a == "--base" {
+            if let Some(f) = it.next() {
+                base_factor = f.parse()?;
+            }
+        } else if a == "--f" {
+            if let Some(f) = it.next() {
+                factors.push(f.parse()?);
+            }
+        } else {
+            names.push(a.clone());
+        }
+    }
+    if names.is_empty() {
+        names = finer_jointcover::bundled::SCENES
+            .iter()
+            .map(|(n, _)| n.to_string())
+            .collect();
+    }
+    if factors.is_empty() {
+        factors.push(2.0);
+    }
+    for name in &names {
         let Some(scene) = finer_jointcover::bundled::load(name) else {
             continue;
         };
         let scene = scene?;
-        let h = finer_jointcover::default_resolution(&scene);
-        let base = finer_jointcover::decompose(
+        let h = default_resolution(&scene) / base_factor;
+        let t = std::time::Instant::now();
+        let base = decompose(
             &scene,
-            &finer_jointcover::DecomposeOptions {
+            &DecomposeOptions {
                 resolution: Some(h),
             },
         )?;
+        let t0 = t.elapsed().as_secs_f64();
         let s0 = signature(&base);
-        for f in if scene.dim() == 2 {
-            vec![0.25, 0.5, 2.0, 4.0, 8.0]
-        } else {
-            vec![2.0]
-        } {
-            let c = finer_jointcover::decompose(
+        for &f in &factors {
+            let t = std::time::Instant::now();
+            let c = decompose(
                 &scene,
-                &finer_jointcover::DecomposeOptions {
+                &DecomposeOptions {
                     resolution: Some(h / f),
                 },
             )?;
+            let t1 = t.elapsed().as_secs_f64();
             let s = signature(&c);
             let dl: Vec<_> = s0.0.symmetric_difference(&s.0).collect();
-            let dp: Vec<_> = s0.1.symmetric_difference(&s.1).collect();
+            let dp = multiset_diff(&s0.1, &s.1);
             println!(
-                "{name} h/{f}: regions {} vs {}, label diff {:?}, portal diff {:?}",
+                "{name} h/{f}: regions {} vs {}, portals {} vs {}, {}, {:.1}s/{:.1}s{}",
                 base.regions.len(),
                 c.regions.len(),
-                dl,
-                dp.len()
+                base.portals.len(),
+                c.portals.len(),
+                if s0 == s { "SAME" } else { "DIFFERENT" },
+                t0,
+                t1,
+                if s0.2 == s.2 { "" } else { ", G_A differs" }
             );
+            if s0 != s {
+                println!("  labels only in one: {dl:?}");
+                println!("  portal pairs with other counts: {dp:?}");
+            }
         }
     }
     Ok(())

@@ -99,8 +99,6 @@ pub(crate) fn decompose_planar(
         kind,
         owner_start,
         owner_ids,
-        ball_start: Vec::new(),
-        ball_ids: Vec::new(),
     };
     let obstacles = obstacle_infos(scene);
     let free = free_area(plane);

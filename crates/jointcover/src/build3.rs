@@ -12,7 +12,6 @@
 use finer_triangulate::{DelaunayMesh3, Insertion3};
 
 use crate::CoverError;
-use crate::balls::ball_contacts;
 use crate::build2::obstacle_infos;
 use crate::cover::{JointCover, Stats, assemble};
 use crate::mesh::{CellKind, CellMesh};
@@ -44,16 +43,7 @@ pub(crate) fn decompose_spatial(
     let mut mesh = DelaunayMesh3::new(&samples.points)?;
     clock.lap("triangulation");
     let all: Vec<u32> = mesh.tetrahedra().map(|(t, _)| t).collect();
-    let mut rounds = conform(spatial, &features, &mut mesh, &mut owners, all)?;
-    if std::env::var("FINER_VREF").is_ok() {
-        for _ in 0..2 {
-            let created = refine_vertices(spatial, &mut mesh, &mut owners)?;
-            if created.is_empty() {
-                break;
-            }
-            rounds += conform(spatial, &features, &mut mesh, &mut owners, created)?;
-        }
-    }
+    let rounds = conform(spatial, &features, &mut mesh, &mut owners, all)?;
     clock.lap("conforming refinement");
     let tri = mesh.to_triangulation();
     let points: Vec<[f64; 3]> = tri.points().to_vec();
@@ -70,14 +60,6 @@ pub(crate) fn decompose_spatial(
         })
         .collect();
     clock.lap("obstacle cells");
-    let tol = 1e-9 * spatial.bounds.diagonal();
-    let mode = std::env::var("FINER_SETS").unwrap_or_default();
-    let (ball_start, ball_ids) = match mode.as_str() {
-        "owners" => (Vec::new(), Vec::new()),
-        "polytope" => crate::balls::polytope_contacts(&points, &cells, tri.neighbors(), &kind, &owners),
-        _ => ball_contacts(spatial, &points, &cells, &kind, &owners, tol),
-    };
-    clock.lap("ball contacts");
     let (owner_start, owner_ids) = CellMesh::pack_owners(&owners);
     let cell_mesh = CellMesh {
         dim: 3,
@@ -87,8 +69,6 @@ pub(crate) fn decompose_spatial(
         kind,
         owner_start,
         owner_ids,
-        ball_start,
-        ball_ids,
     };
     let stats = Stats {
         seconds: 0.0,
@@ -283,65 +263,4 @@ fn conform(
         to_check = created;
     }
     Ok(rounds)
-}
-
-/// Experimental: inserts the feet of the medial balls of tetrahedra touching four or more
-/// obstacles. Returns the tetrahedra created.
-fn refine_vertices(
-    spatial: &Spatial,
-    mesh: &mut DelaunayMesh3,
-    owners: &mut Vec<Vec<ObstacleId>>,
-) -> Result<Vec<u32>, CoverError> {
-    let mut feet: Vec<([f64; 3], ObstacleId)> = Vec::new();
-    let tol = 1e-6 * spatial.bounds.diagonal();
-    let mut set = Vec::new();
-    for (_, v) in mesh.tetrahedra() {
-        set.clear();
-        for &i in &v {
-            set.extend(owners.get(i as usize).into_iter().flatten().copied());
-        }
-        set.sort_unstable();
-        set.dedup();
-        if set.len() < 4 {
-            continue;
-        }
-        let pts = v.map(|i| mesh.points()[i as usize]);
-        if spatial.obstacle_at(&centroid(&pts)).is_some() {
-            continue;
-        }
-        let Some((c, _)) = crate::balls::circumsphere(&pts) else {
-            continue;
-        };
-        for &o in &set {
-            let q = if let Some(q) = spatial.closest_boundary_point(o, &c) {
-                q
-            } else if let Some(w) = spatial.walls.iter().filter(|w| w.id == o).min_by(|a, b| a.distance(&c).total_cmp(&b.distance(&c))) {
-                std::array::from_fn(|k| c[k].clamp(w.min[k], w.max[k]))
-            } else {
-                continue;
-            };
-            if pts.iter().any(|p| dist(p, &q) <= tol) {
-                continue;
-            }
-            feet.push((q, o));
-        }
-    }
-    feet.sort_by(|a, b| {
-        a.0[0]
-            .total_cmp(&b.0[0])
-            .then(a.0[1].total_cmp(&b.0[1]))
-            .then(a.0[2].total_cmp(&b.0[2]))
-    });
-    feet.dedup_by(|a, b| a.0 == b.0);
-    let mut created = Vec::new();
-    for (p, on) in feet {
-        if let Insertion3::Vertex(_) = mesh.insert(p)? {
-            owners.push(owners_of(spatial, &p, on));
-            created.extend(mesh.created());
-        }
-    }
-    created.sort_unstable();
-    created.dedup();
-    created.retain(|&t| mesh.is_tetrahedron(t));
-    Ok(created)
 }

@@ -20,7 +20,6 @@
 //!   ([`RegionComplex`]) and the obstacle adjacency complex `G_A` ([`ObstacleGraph`]).
 #![deny(missing_docs)]
 
-mod balls;
 mod build2;
 mod build3;
 pub mod bundled;

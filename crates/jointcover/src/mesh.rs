@@ -37,12 +37,6 @@ pub struct CellMesh {
     pub owner_start: Vec<u32>,
     /// Concatenated sorted owner lists.
     pub owner_ids: Vec<ObstacleId>,
-    /// Offsets into [`Self::ball_ids`] per cell (3D; empty in 2D): the obstacles that cell
-    /// `c`'s empty circumscribed ball meets besides its vertices' owners are
-    /// `ball_ids[ball_start[c]..ball_start[c + 1]]` (the Delaunay ball criterion of the 3D build).
-    pub ball_start: Vec<u32>,
-    /// Concatenated sorted lists of extra ball contacts.
-    pub ball_ids: Vec<ObstacleId>,
 }
 
 impl CellMesh {
@@ -122,22 +116,8 @@ impl CellMesh {
         s.map(|x| x / v.len() as f64)
     }
 
-    /// The obstacles besides its vertices' owners that cell `c`'s empty circumscribed ball
-    /// meets (3D; always empty in 2D).
-    #[inline]
-    pub fn ball_contacts(&self, c: u32) -> &[ObstacleId] {
-        match (
-            self.ball_start.get(c as usize),
-            self.ball_start.get(c as usize + 1),
-        ) {
-            (Some(&s), Some(&e)) => &self.ball_ids[s as usize..e as usize],
-            _ => &[],
-        }
-    }
-
-    /// The cell's adjacency set (the obstacles it is adjacent to, in the paper's Algorithm
-    /// `algorithm:joint-cover`): the sorted union of the owners of cell `c`'s vertices and, in
-    /// 3D, of the obstacles its empty circumscribed ball meets ([`Self::ball_contacts`]).
+    /// The sorted union of the owners of cell `c`'s vertices: its adjacency set (the obstacles it
+    /// is adjacent to, in the paper's Algorithm `algorithm:joint-cover`).
     pub fn adjacency_set(&self, c: u32) -> Vec<ObstacleId> {
         let mut set = Vec::new();
         self.adjacency_set_into(c, &mut set);
@@ -150,7 +130,6 @@ impl CellMesh {
         for &v in self.vertices(c) {
             set.extend_from_slice(self.owners(v));
         }
-        set.extend_from_slice(self.ball_contacts(c));
         set.sort_unstable();
         set.dedup();
     }

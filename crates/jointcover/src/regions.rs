@@ -191,8 +191,9 @@ pub(crate) fn euler_of(mesh: &CellMesh, label: &[u32], id: u32, cells: &[u32]) -
 
 /// Splits a connected, non-contractible set of cells into contractible parts.
 ///
-/// The part is cut in two at its centroid across its longest spread (see [`bisect`]), so the
-/// cut lands in the same place whatever the sampling. A band around a
+/// The part is cut by breadth-first distance from a seed chosen geometrically (the cell
+/// farthest along the region's longest extent, so the cut lands in the same place whatever the
+/// sampling): the cells nearer than half the largest distance, and the rest. A band around a
 /// pillar becomes two arcs; a shell around a floating box two caps. Stray fragments of a cut
 /// (a few cells whose distance jumps across the threshold) are merged back into the neighbouring
 /// part when that keeps it contractible. Parts that are still not contractible are cut again.
@@ -209,9 +210,6 @@ fn split_until_contractible(
     let mut budget = 32usize;
     while let Some((id, part)) = todo.pop() {
         let chi = euler_of(mesh, label, id, &part);
-        if std::env::var("FINER_DEBUG_SPLIT").is_ok() {
-            eprintln!("split set {set} part {} cells chi {chi} budget {budget}", part.len());
-        }
         if chi == 1 || part.len() < 2 || budget == 0 {
             done.push(RawRegion {
                 set,
@@ -300,14 +298,8 @@ fn merge_fragments(
     }
 }
 
-/// Cuts a part in two across the axis in which it is most spread (largest measure-weighted
-/// variance of the cell centroids, which unlike a bounding box is not swayed by a few sliver
-/// cells), at its measure-weighted centroid. Cells whose centroids lie clearly on one side of
-/// that plane (farther than a quarter of the standard deviation) seed the two halves, and the
-/// band around the plane is shared out by breadth-first growth from both seeds at once, so
-/// each half stays connected where its seed is (a plain plane cut would leave slivers on the
-/// wrong side). The plane is a property of the region's shape, so the cut lands in the same
-/// place at every resolution. Both halves sorted.
+/// Breadth-first distances from the part's seed cell (the first along its longest extent);
+/// cells nearer than half the largest distance form the near half. Both halves sorted.
 fn bisect(mesh: &CellMesh, label: &[u32], id: u32, part: &[u32]) -> (Vec<u32>, Vec<u32>) {
     let index = |c: u32| {
         if c != NONE && label[c as usize] == id {
@@ -317,74 +309,54 @@ fn bisect(mesh: &CellMesh, label: &[u32], id: u32, part: &[u32]) -> (Vec<u32>, V
         }
     };
     let centroids: Vec<[f64; 3]> = part.iter().map(|&c| mesh.centroid(c)).collect();
-    let mut weights: Vec<f64> = part.iter().map(|&c| mesh.measure(c)).collect();
-    if weights.iter().sum::<f64>() <= 0.0 {
-        weights.iter_mut().for_each(|w| *w = 1.0);
-    }
-    let total: f64 = weights.iter().sum();
-    let mean: [f64; 3] = std::array::from_fn(|k| {
-        centroids
-            .iter()
-            .zip(&weights)
-            .map(|(g, w)| g[k] * w)
-            .sum::<f64>()
-            / total
-    });
-    let variance = |k: usize| {
-        centroids
-            .iter()
-            .zip(&weights)
-            .map(|(g, w)| w * (g[k] - mean[k]).powi(2))
-            .sum::<f64>()
-    };
-    let axis = (0..mesh.dim)
-        .max_by(|&a, &b| variance(a).total_cmp(&variance(b)).then(b.cmp(&a)))
+    let axis = longest_axis(mesh.dim, &centroids);
+    let seed = (0..part.len())
+        .min_by(|&i, &j| {
+            centroids[i][axis]
+                .total_cmp(&centroids[j][axis])
+                .then(part[i].cmp(&part[j]))
+        })
         .unwrap_or(0);
-    // Cells clearly on either side of the plane through the centroid seed the two halves;
-    // the band around the plane is shared out by breadth-first growth from both seeds at once.
-    let sigma = (variance(axis) / total).sqrt();
-    let band = 0.25 * sigma;
-    let mut side = vec![u8::MAX; part.len()];
+    let mut dist = vec![u32::MAX; part.len()];
     let mut queue = VecDeque::new();
-    for (i, g) in centroids.iter().enumerate() {
-        let t = g[axis] - mean[axis];
-        if t < -band {
-            side[i] = 0;
-            queue.push_back(i);
-        } else if t > band {
-            side[i] = 1;
-            queue.push_back(i);
-        }
-    }
+    dist[seed] = 0;
+    queue.push_back(seed);
+    let mut max = 0;
     while let Some(i) = queue.pop_front() {
         let c = part[i];
         for &nb in &mesh.neighbors[c as usize][..mesh.arity()] {
             if let Some(j) = index(nb)
-                && side[j] == u8::MAX
+                && dist[j] == u32::MAX
             {
-                side[j] = side[i];
+                dist[j] = dist[i] + 1;
+                max = max.max(dist[j]);
                 queue.push_back(j);
             }
         }
     }
+    let cut = max.div_ceil(2).max(1);
     let mut near = Vec::new();
     let mut far = Vec::new();
     for (i, &c) in part.iter().enumerate() {
-        // Cells no seed reaches (none in a connected part) go by the plane.
-        let s = match side[i] {
-            u8::MAX => u8::from(centroids[i][axis] >= mean[axis]),
-            s => s,
-        };
-        if s == 0 {
+        if dist[i] < cut {
             near.push(c);
         } else {
             far.push(c);
         }
     }
-    if near.is_empty() || far.is_empty() {
-        let (a, b) = part.split_at(part.len() / 2);
-        near = a.to_vec();
-        far = b.to_vec();
-    }
     (near, far)
+}
+
+fn longest_axis(dim: usize, points: &[[f64; 3]]) -> usize {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for p in points {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    (0..dim)
+        .max_by(|&a, &b| (hi[a] - lo[a]).total_cmp(&(hi[b] - lo[b])))
+        .unwrap_or(0)
 }

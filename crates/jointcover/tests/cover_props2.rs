@@ -175,10 +175,18 @@ fn regions_with_one_set_keep_their_indices_when_h_halves() {
     let scene = s.scene();
     let h = fine_resolution(&scene);
     let reference = signature(&cover(&scene, Some(h)));
-    assert!(reference.0.contains("4#1"), "two corner regions: {:?}", reference.0);
+    assert!(
+        reference.0.contains("4#1"),
+        "two corner regions: {:?}",
+        reference.0
+    );
     for f in [2.0, 4.0] {
         let other = signature(&cover(&scene, Some(h / f)));
-        assert!(reference == other, "h/{f}: {}", signature_diff(&reference, &other));
+        assert!(
+            reference == other,
+            "h/{f}: {}",
+            signature_diff(&reference, &other)
+        );
     }
 }
 

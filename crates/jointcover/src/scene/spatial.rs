@@ -288,7 +288,10 @@ impl Spatial {
     /// Distance from `p` to obstacle `id`: 0 inside or on it, else to its surface (for walls,
     /// to the wall rectangles). Infinite for unknown ids.
     pub fn distance(&self, id: ObstacleId, p: &[f64; 3]) -> f64 {
-        if let Some(true) = (id.0 as usize).checked_sub(1).and_then(|i| self.is_box.get(i)) {
+        if let Some(true) = (id.0 as usize)
+            .checked_sub(1)
+            .and_then(|i| self.is_box.get(i))
+        {
             return self.boxes[id.0 as usize - 1].distance_to_point(p);
         }
         if self.mesh(id).is_some() && self.containment(id, p) != Containment::Outside {
