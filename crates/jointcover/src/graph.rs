@@ -54,20 +54,29 @@ impl RegionComplex {
         let edges = portals.iter().map(|p| p.regions).collect();
         let mut cells = BTreeSet::new();
         if mesh.dim == 3 {
+            // A loop of crossings around an edge crosses a portal face holding that edge, so
+            // only the edges of portal faces need their fans walked (each once, from a cell of
+            // such a face; the canonical form does not depend on where the walk starts).
+            let mut edges_of_portals: Vec<(u32, u32, u32)> = Vec::new();
             for c in 0..mesh.cells.len() as u32 {
                 if region_of[c as usize] == NONE {
                     continue;
                 }
-                let v = mesh.vertices(c);
-                for i in 0..4 {
-                    for j in i + 1..4 {
-                        let (a, b) = (v[i], v[j]);
-                        if let Some(cycle) =
-                            edge_cycle(mesh, region_of, face_portal, portals, c, a, b)
-                        {
-                            cells.insert(cycle);
-                        }
+                for k in 0..4 {
+                    if face_portal[c as usize][k] == NONE {
+                        continue;
                     }
+                    let (f, _) = mesh.face_array(c, k);
+                    for (i, j) in [(0, 1), (1, 2), (0, 2)] {
+                        edges_of_portals.push((f[i].min(f[j]), f[i].max(f[j]), c));
+                    }
+                }
+            }
+            edges_of_portals.sort_unstable();
+            edges_of_portals.dedup_by_key(|e| (e.0, e.1));
+            for (a, b, c) in edges_of_portals {
+                if let Some(cycle) = edge_cycle(mesh, region_of, face_portal, portals, c, a, b) {
+                    cells.insert(cycle);
                 }
             }
         }
@@ -79,8 +88,8 @@ impl RegionComplex {
     }
 }
 
-/// The canonical loop of portal crossings around edge `(a, b)`, if `c` is the smallest cell of
-/// a closed, all-free fan around it that crosses a portal.
+/// The canonical loop of portal crossings around edge `(a, b)` of cell `c`, if the fan of cells
+/// around the edge is closed and all free and its crossings do not cancel.
 fn edge_cycle(
     mesh: &CellMesh,
     region_of: &[u32],
@@ -110,7 +119,7 @@ fn edge_cycle(
             }
         }
         let (k, nb) = next?;
-        if nb == NONE || region_of[nb as usize] == NONE || nb < c {
+        if nb == NONE || region_of[nb as usize] == NONE {
             return None;
         }
         let p = face_portal[current as usize][k];

@@ -66,6 +66,43 @@ fn length(a: &[f64; 3], b: &[f64; 3]) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
 }
 
+/// Relative size of the in-plane offsets of interior grid samples (see [`jittered`]).
+const JITTER: f64 = 1e-3;
+
+/// Divisions of a length for a grid that is offset by [`jittered`]: a little finer than `h`, so
+/// that the offset samples are still no farther apart than `h`.
+fn grid_divisions(len: f64, h: f64) -> usize {
+    divisions(len, h / (1.0 + 2.0 * JITTER))
+}
+
+/// A deterministic pseudo-random number in `[-1, 1)` from a point's coordinates (SplitMix64 of
+/// their bits), the same wherever the point is computed.
+fn unit_hash(p: &[f64; 3], salt: u64) -> f64 {
+    let mut z = salt;
+    for x in p {
+        z ^= (x + 0.0).to_bits();
+        z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^= z >> 31;
+    }
+    (z >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+}
+
+/// Interior sample `x` of an axis-parallel rectangle, moved within the rectangle's plane along
+/// its axes `u` and `v` by at most [`JITTER`] times the grid spacings `du`, `dv`. The coordinate
+/// across the plane is untouched, so the sample stays exactly on the face. Regular grids put
+/// many samples on common circles and spheres (every grid square, and facing grids on the floor
+/// and the ceiling); the offsets make those configurations generic, so the triangulation's
+/// floating-point filters decide its predicates instead of exact arithmetic and symbolic
+/// perturbation.
+fn jittered(mut x: [f64; 3], u: usize, du: f64, v: usize, dv: f64) -> [f64; 3] {
+    let key = x;
+    x[u] += JITTER * du * unit_hash(&key, 1);
+    x[v] += JITTER * dv * unit_hash(&key, 2);
+    x
+}
+
 fn divisions(len: f64, h: f64) -> usize {
     ((len / h).ceil() as usize).clamp(1, 1 << 16)
 }
@@ -226,14 +263,25 @@ pub(crate) fn sample(spatial: &Spatial, walls: WallsMode, h: f64) -> Samples3 {
         b.out.feature_edges.push(features);
         for facet in &facet_list {
             if let Some(c) = rectangle(m, facet) {
-                let nu = divisions(length(&c[0], &c[1]), h);
-                let nv = divisions(length(&c[0], &c[3]), h);
+                let nu = grid_divisions(length(&c[0], &c[1]), h);
+                let nv = grid_divisions(length(&c[0], &c[3]), h);
+                // Axis-parallel rectangles (boxes) get in-plane offsets; others keep the grid.
+                let axis_of = |a: &[f64; 3], b: &[f64; 3]| {
+                    let moving: Vec<usize> = (0..3).filter(|&k| a[k] != b[k]).collect();
+                    (moving.len() == 1).then(|| moving[0])
+                };
+                let axes = axis_of(&c[0], &c[1]).zip(axis_of(&c[0], &c[3]));
                 for i in 1..nu {
                     for j in 1..nv {
                         let (s, t) = (i as f64 / nu as f64, j as f64 / nv as f64);
-                        let x: [f64; 3] = std::array::from_fn(|k| {
+                        let mut x: [f64; 3] = std::array::from_fn(|k| {
                             c[0][k] + s * (c[1][k] - c[0][k]) + t * (c[3][k] - c[0][k])
                         });
+                        if let Some((u, v)) = axes {
+                            let du = length(&c[0], &c[1]) / nu as f64;
+                            let dv = length(&c[0], &c[3]) / nv as f64;
+                            x = jittered(x, u, du, v, dv);
+                        }
                         b.add(x, Some(m.id));
                     }
                 }
@@ -277,8 +325,12 @@ pub(crate) fn sample(spatial: &Spatial, walls: WallsMode, h: f64) -> Samples3 {
     }
     for (fmin, fmax, axis, owner) in faces {
         let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
-        let nu = divisions(fmax[u] - fmin[u], h);
-        let nv = divisions(fmax[v] - fmin[v], h);
+        let nu = grid_divisions(fmax[u] - fmin[u], h);
+        let nv = grid_divisions(fmax[v] - fmin[v], h);
+        let (du, dv) = (
+            (fmax[u] - fmin[u]) / nu as f64,
+            (fmax[v] - fmin[v]) / nv as f64,
+        );
         for i in 0..=nu {
             for j in 0..=nv {
                 let mut x = [0.0; 3];
@@ -293,6 +345,9 @@ pub(crate) fn sample(spatial: &Spatial, walls: WallsMode, h: f64) -> Samples3 {
                 } else {
                     fmin[v] + (fmax[v] - fmin[v]) * (j as f64 / nv as f64)
                 };
+                if 0 < i && i < nu && 0 < j && j < nv {
+                    x = jittered(x, u, du, v, dv);
+                }
                 b.add(x, owner);
             }
         }
