@@ -39,6 +39,16 @@ fn multiset_diff(a: &[(String, String)], b: &[(String, String)]) -> Vec<String> 
         .collect()
 }
 
+/// Whether a portal pair `"A#i--B#j ..."` joins two regions whose sets are not nested.
+fn is_diagonal(d: &str) -> bool {
+    let pair = d.split(' ').next().unwrap_or("");
+    let sets: Vec<BTreeSet<&str>> = pair
+        .split("--")
+        .map(|l| l.split('#').next().unwrap_or("").split(',').collect())
+        .collect();
+    sets.len() == 2 && !sets[0].is_subset(&sets[1]) && !sets[1].is_subset(&sets[0])
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut names: Vec<String> = Vec::new();
@@ -106,8 +116,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 if s0.2 == s.2 { "" } else { ", G_A differs" }
             );
             if s0 != s {
+                let (diagonal, nested): (Vec<_>, Vec<_>) = dp.iter().partition(|d| is_diagonal(d));
                 println!("  labels only in one: {dl:?}");
-                println!("  portal pairs with other counts: {dp:?}");
+                println!("  nested portal pairs with other counts: {nested:?}");
+                println!(
+                    "  diagonal portal pairs with other counts: {}",
+                    diagonal.len()
+                );
             }
         }
     }

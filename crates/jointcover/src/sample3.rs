@@ -95,7 +95,10 @@ fn unit_hash(p: &[f64; 3], salt: u64) -> f64 {
 /// many samples on common circles and spheres (every grid square, and facing grids on the floor
 /// and the ceiling); the offsets make those configurations generic, so the triangulation's
 /// floating-point filters decide its predicates instead of exact arithmetic and symbolic
-/// perturbation.
+/// perturbation (three times faster on a scene of 1,000 boxes). Walls keep their exact grids:
+/// the floor's and the ceiling's grids face each other, and offsetting them made the thin
+/// regions between floor and ceiling split differently at `h` and `h / 2` (bundled scene
+/// `three-boxes-3d`), while on obstacle faces the offsets changed no label there.
 fn jittered(mut x: [f64; 3], u: usize, du: f64, v: usize, dv: f64) -> [f64; 3] {
     let key = x;
     x[u] += JITTER * du * unit_hash(&key, 1);
@@ -325,12 +328,8 @@ pub(crate) fn sample(spatial: &Spatial, walls: WallsMode, h: f64) -> Samples3 {
     }
     for (fmin, fmax, axis, owner) in faces {
         let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
-        let nu = grid_divisions(fmax[u] - fmin[u], h);
-        let nv = grid_divisions(fmax[v] - fmin[v], h);
-        let (du, dv) = (
-            (fmax[u] - fmin[u]) / nu as f64,
-            (fmax[v] - fmin[v]) / nv as f64,
-        );
+        let nu = divisions(fmax[u] - fmin[u], h);
+        let nv = divisions(fmax[v] - fmin[v], h);
         for i in 0..=nu {
             for j in 0..=nv {
                 let mut x = [0.0; 3];
@@ -345,9 +344,6 @@ pub(crate) fn sample(spatial: &Spatial, walls: WallsMode, h: f64) -> Samples3 {
                 } else {
                     fmin[v] + (fmax[v] - fmin[v]) * (j as f64 / nv as f64)
                 };
-                if 0 < i && i < nu && 0 < j && j < nv {
-                    x = jittered(x, u, du, v, dv);
-                }
                 b.add(x, owner);
             }
         }

@@ -1,0 +1,119 @@
+//! Invariance of the 3D joint cover under halving the resolution `h` (issue 3) on the bundled
+//! scenes that achieve it, and a record of how far the others are.
+//!
+//! What is compared: the region labels (obstacle set and index), `G_A`, and the multiset of
+//! portal label pairs between regions whose obstacle sets are *nested* (one contains the other).
+//! Portals between regions with non-nested sets ("diagonal" portals, such as `{box, wall-y-min,
+//! floor}` against `{box, wall-y-min, ceiling}`) are left out: the two regions meet only near
+//! a point where four obstacles are equally near, and whether their cells share a face there or
+//! are separated by the four-obstacle region is decided by the sampling at every resolution
+//! (docs/jointcover.md, "What is unstable").
+//!
+//! Not invariant yet (measured, see docs/jointcover.md): `box-room-3d` from the default `h`
+//! (second copies of some sets appear at `h / 2`; the sets themselves and `G_A` are invariant,
+//! which is tested), and `two-pillars-3d` at any of `h`, `h / 2`, `h / 4` (new sets appear).
+
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+mod cover_support;
+
+use std::collections::BTreeSet;
+
+use cover_support::signature;
+use finer_jointcover::{DecomposeOptions, JointCover, bundled, decompose, default_resolution};
+
+/// Labels, `G_A` and nested portal pairs.
+type Stable = (
+    BTreeSet<String>,
+    Vec<Vec<finer_jointcover::scene::ObstacleId>>,
+    Vec<(String, String)>,
+);
+
+fn set_of(label: &str) -> BTreeSet<&str> {
+    label.split('#').next().unwrap_or("").split(',').collect()
+}
+
+fn nested(a: &str, b: &str) -> bool {
+    let (x, y) = (set_of(a), set_of(b));
+    x.is_subset(&y) || y.is_subset(&x)
+}
+
+fn stable(c: &JointCover) -> (Stable, usize) {
+    let (labels, portals, graph) = signature(c);
+    let total = portals.len();
+    let kept: Vec<(String, String)> = portals.into_iter().filter(|(a, b)| nested(a, b)).collect();
+    let diagonal = total - kept.len();
+    ((labels, graph, kept), diagonal)
+}
+
+fn cover_at(name: &str, divide: f64) -> JointCover {
+    let scene = bundled::load(name).unwrap().unwrap();
+    let h = default_resolution(&scene) / divide;
+    decompose(
+        &scene,
+        &DecomposeOptions {
+            resolution: Some(h),
+        },
+    )
+    .unwrap()
+}
+
+fn describe(a: &Stable, b: &Stable) -> String {
+    let labels: Vec<_> = a.0.symmetric_difference(&b.0).collect();
+    let pa: BTreeSet<_> = a.2.iter().collect();
+    let pb: BTreeSet<_> = b.2.iter().collect();
+    let portals: Vec<_> = pa.symmetric_difference(&pb).collect();
+    format!(
+        "labels only in one: {labels:?}; nested portal pairs only in one: {portals:?}; \
+         nested portal counts {} vs {}; G_A equal: {}",
+        a.2.len(),
+        b.2.len(),
+        a.1 == b.1
+    )
+}
+
+/// The box in the room: from `h / 2` on, halving `h` keeps the labels, `G_A` and the nested
+/// portals. (From the default `h` it does not: a slab of `{floor, ceiling}` 0.14 wide beside the
+/// box, narrower than `h`, is only resolved from `h / 2` on.)
+#[test]
+fn box_room_3d_is_invariant_from_h_over_2_to_h_over_4() {
+    let (a, da) = stable(&cover_at("box-room-3d", 2.0));
+    let (b, db) = stable(&cover_at("box-room-3d", 4.0));
+    assert!(a == b, "h/2 against h/4: {}", describe(&a, &b));
+    // The box's four sides, its top and the room: a real structure, not an empty one.
+    assert!(a.0.len() >= 40, "{} regions", a.0.len());
+    assert!(!a.1.is_empty());
+    eprintln!("box-room-3d: diagonal portals {da} at h/2, {db} at h/4");
+}
+
+/// The box in the room from the default `h`: `G_A` and the set of adjacency sets are already
+/// invariant; what differs are second copies (`#1`) of sets that have a region at both
+/// resolutions — the `{floor, ceiling}` slab beside the box, 0.14 wide, which `h` does not
+/// resolve, with its corners, and a second `{wall-x-min, wall-y-min}` piece.
+#[test]
+fn box_room_3d_default_h_keeps_g_a_and_the_adjacency_sets() {
+    let (a, _) = stable(&cover_at("box-room-3d", 1.0));
+    let (b, _) = stable(&cover_at("box-room-3d", 2.0));
+    assert_eq!(a.1, b.1, "G_A differs: {}", describe(&a, &b));
+    let sets = |s: &Stable| -> BTreeSet<String> {
+        s.0.iter()
+            .map(|l| l.split('#').next().unwrap_or("").to_string())
+            .collect()
+    };
+    assert_eq!(sets(&a), sets(&b), "{}", describe(&a, &b));
+    for l in a.0.symmetric_difference(&b.0) {
+        assert!(!l.ends_with("#0"), "{l}: {}", describe(&a, &b));
+    }
+}
+
+/// Three boxes, two of them 0.15 apart: labels and `G_A` are invariant from the default `h`.
+#[test]
+fn three_boxes_3d_labels_and_g_a_survive_halving_h() {
+    let (a, _) = stable(&cover_at("three-boxes-3d", 1.0));
+    let (b, _) = stable(&cover_at("three-boxes-3d", 2.0));
+    assert!(
+        a.0 == b.0 && a.1 == b.1,
+        "h against h/2: {}",
+        describe(&a, &b)
+    );
+}
