@@ -10,6 +10,7 @@
 //! is reached, which the statistics report).
 
 use finer_triangulate::{DelaunayMesh3, Insertion3};
+use smallvec::SmallVec;
 
 use crate::CoverError;
 use crate::build2::obstacle_infos;
@@ -113,7 +114,7 @@ fn nonconforming(
     let c = centroid(pts);
     let mark = spatial.obstacle_at(&c);
     // Obstacles that could cut the tetrahedron: those its vertices lie on, and its own.
-    let mut candidates: Vec<ObstacleId> = verts
+    let mut candidates: SmallVec<[ObstacleId; 8]> = verts
         .iter()
         .flat_map(|&v| owners.get(v as usize).into_iter().flatten().copied())
         .filter(|&o| spatial.mesh(o).is_some())
@@ -124,15 +125,18 @@ fn nonconforming(
     if candidates.is_empty() {
         return None;
     }
-    let mut probes: Vec<[f64; 3]> = Vec::with_capacity(10);
+    let mut probes = [[0.0; 3]; 10];
+    let mut n = 0;
     for i in 0..4 {
         for j in i + 1..4 {
-            probes.push(mid(&pts[i], &pts[j]));
+            probes[n] = mid(&pts[i], &pts[j]);
+            n += 1;
         }
     }
     for skip in 0..4 {
-        let face: Vec<[f64; 3]> = (0..4).filter(|&k| k != skip).map(|k| pts[k]).collect();
-        probes.push(centroid(&face));
+        let face: [[f64; 3]; 3] = std::array::from_fn(|k| pts[if k < skip { k } else { k + 1 }]);
+        probes[n] = centroid(&face);
+        n += 1;
     }
     // Probes are rounded: one on a surface may land a rounding error off it, so a probe only
     // disagrees when it is clearly away from the surface.

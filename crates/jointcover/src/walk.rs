@@ -179,19 +179,28 @@ impl JointCover {
         let mut steps = 1usize;
         let limit = 4 * self.mesh.cells.len() + 16;
         let mut t_here = 0.0f64;
+        let mut previous = NONE;
         loop {
             // Faces with q strictly beyond them; leave through the one the segment meets first.
+            // The face just entered by is tried only if no other face qualifies (a degenerate
+            // walk along a face plane), which saves a quarter of the orientation tests.
             let mut best: Option<(f64, usize)> = None;
-            for k in 0..arity {
-                if self.mesh.neighbors[c as usize][k] == NONE {
-                    continue;
+            for pass in 0..2 {
+                for k in 0..arity {
+                    let nb = self.mesh.neighbors[c as usize][k];
+                    if nb == NONE || (nb == previous) != (pass == 1) {
+                        continue;
+                    }
+                    if self.side_of_face(c, k, &q) >= 0.0 {
+                        continue;
+                    }
+                    let t = self.crossing_parameter(c, k, &p, &dir).max(t_here);
+                    if best.is_none_or(|(bt, _)| t < bt) {
+                        best = Some((t, k));
+                    }
                 }
-                if self.side_of_face(c, k, &q) >= 0.0 {
-                    continue;
-                }
-                let t = self.crossing_parameter(c, k, &p, &dir).max(t_here);
-                if best.is_none_or(|(bt, _)| t < bt) {
-                    best = Some((t, k));
+                if best.is_some() || previous == NONE {
+                    break;
                 }
             }
             let Some((t, k)) = best else {
@@ -216,6 +225,7 @@ impl JointCover {
             {
                 out.push(WalkStep::Obstacle(o));
             }
+            previous = c;
             c = nb;
             steps += 1;
             if steps > limit {

@@ -85,6 +85,16 @@ impl<const D: usize> Grid<D> {
         }
     }
 
+    /// Indices of items whose boxes may contain `p`: the bucket of the one grid cell holding it
+    /// (the same items as `near(p, 0.0)`, without allocating).
+    pub fn at(&self, p: &[f64; D]) -> &[u32] {
+        let mut flat = 0;
+        for k in (0..D).rev() {
+            flat = flat * self.dims[k] + self.coord(p[k], k);
+        }
+        &self.cells[flat]
+    }
+
     /// Indices of items whose boxes may come within `tol` of `p`, sorted, without repeats.
     pub fn near(&self, p: &[f64; D], tol: f64) -> Vec<u32> {
         let lo: [f64; D] = std::array::from_fn(|k| p[k] - tol);

@@ -200,9 +200,9 @@ impl Spatial {
     /// The obstacle whose open interior contains `p` (at most one). Exact.
     pub fn obstacle_at(&self, p: &[f64; 3]) -> Option<ObstacleId> {
         self.grid
-            .near(p, 0.0)
-            .into_iter()
-            .map(|i| ObstacleId(i + 1))
+            .at(p)
+            .iter()
+            .map(|&i| ObstacleId(i + 1))
             .find(|&id| self.containment(id, p) == Containment::Inside)
     }
 
