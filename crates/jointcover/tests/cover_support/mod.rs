@@ -670,7 +670,7 @@ pub fn euler_characteristics(cover: &JointCover, stars: &Stars) -> Vec<i64> {
             continue;
         }
         let dim = size - 1;
-        chi[r as usize] += if (n - dim) % 2 == 0 { 1 } else { -1 };
+        chi[r as usize] += if (n - dim).is_multiple_of(2) { 1 } else { -1 };
     }
     chi
 }
