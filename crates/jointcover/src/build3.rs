@@ -10,6 +10,7 @@
 //! is reached, which the statistics report).
 
 use finer_triangulate::{DelaunayMesh3, Insertion3};
+use smallvec::SmallVec;
 
 use crate::CoverError;
 use crate::build2::obstacle_infos;
@@ -42,47 +43,8 @@ pub(crate) fn decompose_spatial(
     let mut owners = samples.owners;
     let mut mesh = DelaunayMesh3::new(&samples.points)?;
     clock.lap("triangulation");
-    // Check every tetrahedron once, then only those made by refinement insertions.
-    let mut to_check: Vec<u32> = mesh.tetrahedra().map(|(t, _)| t).collect();
-    let mut rounds = 0;
-    while !to_check.is_empty() && rounds < MAX_ROUNDS {
-        let mut fixes: Vec<([f64; 3], ObstacleId)> = Vec::new();
-        for &t in &to_check {
-            let Some(v) = mesh.tetrahedron(t) else {
-                continue;
-            };
-            let pts = v.map(|i| mesh.points()[i as usize]);
-            if let Some(fix) = nonconforming(spatial, &features, &pts, &v, &owners) {
-                fixes.push(fix);
-            }
-        }
-        if fixes.is_empty() {
-            break;
-        }
-        rounds += 1;
-        fixes.sort_by(|a, b| {
-            a.0[0]
-                .total_cmp(&b.0[0])
-                .then(a.0[1].total_cmp(&b.0[1]))
-                .then(a.0[2].total_cmp(&b.0[2]))
-        });
-        fixes.dedup_by(|a, b| a.0 == b.0);
-        let mut created = Vec::new();
-        let mut inserted = 0usize;
-        for (p, on) in fixes {
-            if let Insertion3::Vertex(_) = mesh.insert(p)? {
-                owners.push(owners_of(spatial, &p, on));
-                inserted += 1;
-                created.extend(mesh.created());
-            }
-        }
-        if inserted == 0 {
-            break;
-        }
-        created.sort_unstable();
-        created.dedup();
-        to_check = created;
-    }
+    let all: Vec<u32> = mesh.tetrahedra().map(|(t, _)| t).collect();
+    let rounds = conform(spatial, &features, &mut mesh, &mut owners, all)?;
     clock.lap("conforming refinement");
     let tri = mesh.to_triangulation();
     let points: Vec<[f64; 3]> = tri.points().to_vec();
@@ -152,7 +114,7 @@ fn nonconforming(
     let c = centroid(pts);
     let mark = spatial.obstacle_at(&c);
     // Obstacles that could cut the tetrahedron: those its vertices lie on, and its own.
-    let mut candidates: Vec<ObstacleId> = verts
+    let mut candidates: SmallVec<[ObstacleId; 8]> = verts
         .iter()
         .flat_map(|&v| owners.get(v as usize).into_iter().flatten().copied())
         .filter(|&o| spatial.mesh(o).is_some())
@@ -163,15 +125,18 @@ fn nonconforming(
     if candidates.is_empty() {
         return None;
     }
-    let mut probes: Vec<[f64; 3]> = Vec::with_capacity(10);
+    let mut probes = [[0.0; 3]; 10];
+    let mut n = 0;
     for i in 0..4 {
         for j in i + 1..4 {
-            probes.push(mid(&pts[i], &pts[j]));
+            probes[n] = mid(&pts[i], &pts[j]);
+            n += 1;
         }
     }
     for skip in 0..4 {
-        let face: Vec<[f64; 3]> = (0..4).filter(|&k| k != skip).map(|k| pts[k]).collect();
-        probes.push(centroid(&face));
+        let face: [[f64; 3]; 3] = std::array::from_fn(|k| pts[if k < skip { k } else { k + 1 }]);
+        probes[n] = centroid(&face);
+        n += 1;
     }
     // Probes are rounded: one on a surface may land a rounding error off it, so a probe only
     // disagrees when it is clearly away from the surface.
@@ -252,4 +217,54 @@ fn free_volume(spatial: &Spatial) -> f64 {
         v -= six / 6.0;
     }
     v
+}
+
+/// Conforming refinement from the tetrahedra `to_check`; returns the number of rounds.
+fn conform(
+    spatial: &Spatial,
+    features: &[Vec<[[f64; 3]; 2]>],
+    mesh: &mut DelaunayMesh3,
+    owners: &mut Vec<Vec<ObstacleId>>,
+    mut to_check: Vec<u32>,
+) -> Result<usize, CoverError> {
+    let mut rounds = 0;
+    while !to_check.is_empty() && rounds < MAX_ROUNDS {
+        let mut fixes: Vec<([f64; 3], ObstacleId)> = Vec::new();
+        for &t in &to_check {
+            let Some(v) = mesh.tetrahedron(t) else {
+                continue;
+            };
+            let pts = v.map(|i| mesh.points()[i as usize]);
+            if let Some(fix) = nonconforming(spatial, features, &pts, &v, owners) {
+                fixes.push(fix);
+            }
+        }
+        if fixes.is_empty() {
+            break;
+        }
+        rounds += 1;
+        fixes.sort_by(|a, b| {
+            a.0[0]
+                .total_cmp(&b.0[0])
+                .then(a.0[1].total_cmp(&b.0[1]))
+                .then(a.0[2].total_cmp(&b.0[2]))
+        });
+        fixes.dedup_by(|a, b| a.0 == b.0);
+        let mut created = Vec::new();
+        let mut inserted = 0usize;
+        for (p, on) in fixes {
+            if let Insertion3::Vertex(_) = mesh.insert(p)? {
+                owners.push(owners_of(spatial, &p, on));
+                inserted += 1;
+                created.extend(mesh.created());
+            }
+        }
+        if inserted == 0 {
+            break;
+        }
+        created.sort_unstable();
+        created.dedup();
+        to_check = created;
+    }
+    Ok(rounds)
 }
