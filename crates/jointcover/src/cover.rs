@@ -411,6 +411,12 @@ fn find_portals(mesh: &CellMesh, region_of: &[u32]) -> (Vec<Portal>, Vec<[u32; 4
 /// Connected components of a set of faces: two faces are connected when they share a vertex
 /// (2D) or an edge (3D).
 fn face_components(mesh: &CellMesh, faces: &[(u32, u8)]) -> Vec<Vec<(u32, u8)>> {
+    if mesh.dim == 2 {
+        // Every 2D vertex is a boundary sample, on an obstacle: two edges meeting at a vertex
+        // are separated there by that obstacle, so each edge is its own portal. (Joining them
+        // made a loop around the obstacle cross one portal in and back out, which cancels.)
+        return faces.iter().map(|&f| vec![f]).collect();
+    }
     let n = faces.len();
     let mut parent: Vec<usize> = (0..n).collect();
     fn find(parent: &mut [usize], mut x: usize) -> usize {
@@ -420,21 +426,15 @@ fn face_components(mesh: &CellMesh, faces: &[(u32, u8)]) -> Vec<Vec<(u32, u8)>> 
         }
         x
     }
-    // Key: a vertex (2D) or an edge (3D) -> first face having it.
+    // Key: an edge (3D) -> first face having it.
     let mut first: BTreeMap<(u32, u32), usize> = BTreeMap::new();
     for (i, &(c, k)) in faces.iter().enumerate() {
-        let (f, n) = mesh.face_array(c, k as usize);
-        let keys: Vec<(u32, u32)> = if mesh.dim == 2 {
-            // Only the face's own vertices: `f[n..]` is padding (`NONE`), which every face
-            // would share.
-            f[..n].iter().map(|&v| (v, v)).collect()
-        } else {
-            vec![
-                (f[0].min(f[1]), f[0].max(f[1])),
-                (f[1].min(f[2]), f[1].max(f[2])),
-                (f[0].min(f[2]), f[0].max(f[2])),
-            ]
-        };
+        let (f, _) = mesh.face_array(c, k as usize);
+        let keys = [
+            (f[0].min(f[1]), f[0].max(f[1])),
+            (f[1].min(f[2]), f[1].max(f[2])),
+            (f[0].min(f[2]), f[0].max(f[2])),
+        ];
         for key in keys {
             match first.get(&key) {
                 Some(&j) => {
