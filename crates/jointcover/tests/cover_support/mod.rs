@@ -970,8 +970,11 @@ fn check_portals(cover: &JointCover, stars: &Stars) {
                     width = width.max(d);
                 }
             }
+            // 2D: every vertex is on an obstacle, so a portal is one edge (no sub-faces join
+            // edges); 3D: faces sharing an edge are joined through it.
             let subs: Vec<Key> = if cover.dim() == 2 {
-                f.iter().map(|&v| key_of(&[v])).collect()
+                assert_eq!(p.faces.len(), 1, "2D portal {i} has several edges");
+                Vec::new()
             } else {
                 vec![
                     key_of(&[f[0], f[1]]),
