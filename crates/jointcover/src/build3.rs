@@ -10,6 +10,7 @@
 //! is reached, which the statistics report).
 
 use finer_triangulate::{DelaunayMesh3, Insertion3};
+use rayon::prelude::*;
 use smallvec::SmallVec;
 
 use crate::CoverError;
@@ -51,7 +52,7 @@ pub(crate) fn decompose_spatial(
     owners.resize(points.len(), Vec::new());
     let cells: Vec<[u32; 4]> = tri.tetrahedra().to_vec();
     let kind: Vec<CellKind> = cells
-        .iter()
+        .par_iter()
         .map(|v| {
             let c = centroid(&v.map(|i| points[i as usize]));
             match spatial.obstacle_at(&c) {
@@ -229,16 +230,18 @@ fn conform(
 ) -> Result<usize, CoverError> {
     let mut rounds = 0;
     while !to_check.is_empty() && rounds < MAX_ROUNDS {
-        let mut fixes: Vec<([f64; 3], ObstacleId)> = Vec::new();
-        for &t in &to_check {
-            let Some(v) = mesh.tetrahedron(t) else {
-                continue;
-            };
-            let pts = v.map(|i| mesh.points()[i as usize]);
-            if let Some(fix) = nonconforming(spatial, features, &pts, &v, owners) {
-                fixes.push(fix);
-            }
-        }
+        // Read-only checks, in parallel; the fixes are sorted below, so the result does not
+        // depend on the order they are found in.
+        let shared: &DelaunayMesh3 = mesh;
+        let shared_owners: &[Vec<ObstacleId>] = owners;
+        let mut fixes: Vec<([f64; 3], ObstacleId)> = to_check
+            .par_iter()
+            .filter_map(|&t| {
+                let v = shared.tetrahedron(t)?;
+                let pts = v.map(|i| shared.points()[i as usize]);
+                nonconforming(spatial, features, &pts, &v, shared_owners)
+            })
+            .collect();
         if fixes.is_empty() {
             break;
         }
