@@ -168,6 +168,11 @@ pub fn run(args: &ClassesArgs) -> Result<ExitCode, CliError> {
     let json = serde_json::to_string_pretty(&list)
         .map_err(|e| CliError::input(format!("cannot serialise the classes: {e}")))?;
     emit_json(args.json.as_deref(), &json)?;
+    if list.classes.is_empty() {
+        // A negative answer (SPEC: exit code 1): no path class joins start and goal; as with
+        // `finer exists`, the (empty) list is still printed.
+        return Ok(ExitCode::from(1));
+    }
     Ok(ExitCode::SUCCESS)
 }
 

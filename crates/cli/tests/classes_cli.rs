@@ -439,6 +439,15 @@ fn exists_exit_codes_and_certificate() {
     for c in cut {
         assert!(c["width"].as_f64().unwrap() < 0.4, "{c}");
     }
+    // `finer classes` on the same scene: no class, exit 1, the empty list on stdout.
+    let o = finer(&["classes", s(&scene)]);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert_eq!(stdout_json(&o)["classes"], json!([]));
     let text = std::fs::read_to_string(&svg).unwrap();
     let red = path_strokes(&text, "5.00");
     assert!(red.iter().filter(|c| *c == "#e61414").count() >= cut.len());
