@@ -33,7 +33,7 @@ pub enum PathsError {
         message: String,
     },
     /// Not valid `finer-paths/1` JSON.
-    #[error("{file}: line {line}, column {column}: {message}")]
+    #[error("{file}:{line}:{column}: {message}")]
     Json {
         /// The file.
         file: String,
