@@ -485,7 +485,7 @@ fn bad_input_is_one_line_and_exit_2() {
     let broken = dir.path().join("broken.paths.json");
     std::fs::write(&broken, "{\"format\": \"finer-paths/1\",\n \"paths\": [,]}").unwrap();
     let o = finer(&["classify", &scene, s(&broken), "--json", &outs]);
-    assert_bad_input(&o, &["broken.paths.json", "line 2", "column"]);
+    assert_bad_input(&o, &["broken.paths.json:2:12:"]);
 
     // A waypoint of the wrong length names the path.
     let wrong = write_paths(
