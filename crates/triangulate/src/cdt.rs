@@ -17,7 +17,7 @@
 
 use std::collections::{BTreeMap, HashMap};
 
-use crate::mesh2::{Mesh2, NONE, next, prev, strictly_between};
+use crate::mesh2::{Mesh2, NONE, Obstruction, next, prev};
 use crate::predicates::orient2d;
 use crate::tri2::{Built, Triangulation2, build_mesh};
 use crate::{Error, MAX_POINTS};
@@ -269,18 +269,6 @@ impl Owners {
     fn to_vec(&self) -> Vec<u32> {
         self.iter().collect()
     }
-}
-
-/// What the walk along a segment found first.
-enum Obstruction {
-    /// The segment reaches vertex `v` (its end, or a vertex exactly on it).
-    Vertex(u32),
-    /// A vertex lies exactly on the input segment but not on the (bent) piece.
-    OnInput(u32),
-    /// The segment crosses constrained edge `(u, w)` in its interior.
-    Constraint(u32, u32),
-    /// The walk left the triangulation (only on a corrupted mesh).
-    Stuck,
 }
 
 impl ConstraintInserter {
@@ -693,79 +681,7 @@ impl ConstraintInserter {
                 (ta < tv && tv < tb) || (tb < tv && tv < ta)
             }
         };
-        // Find the triangle around a whose wedge the segment leaves through.
-        let mut start = None;
-        for t in m.star(a) {
-            if m.is_ghost(t) {
-                continue;
-            }
-            let k = m.index_of(t, a);
-            let tv = m.tri[t as usize].v;
-            let (u, w) = (tv[next(k)], tv[prev(k)]);
-            let (pu, pw) = (m.pts[u as usize], m.pts[w as usize]);
-            let ou = orient2d(&pa, &pb, &pu);
-            let ow = orient2d(&pa, &pb, &pw);
-            if (ou == 0.0 && strictly_between(&pa, &pb, &pu)) || u == b {
-                return (Vec::new(), Obstruction::Vertex(u));
-            }
-            if (ow == 0.0 && strictly_between(&pa, &pb, &pw)) || w == b {
-                return (Vec::new(), Obstruction::Vertex(w));
-            }
-            for x in [u, w] {
-                if on_input(x) {
-                    return (Vec::new(), Obstruction::OnInput(x));
-                }
-            }
-            // u right of a→b and w left of it: the segment crosses edge (u, w).
-            if ou < 0.0 && ow > 0.0 {
-                start = Some((t, k));
-                break;
-            }
-        }
-        let Some((mut t, mut k)) = start else {
-            // Cannot happen in a valid mesh (b is inside the hull).
-            return (Vec::new(), Obstruction::Stuck);
-        };
-        let mut crossed = Vec::new();
-        loop {
-            crossed.push(t);
-            let tv = m.tri[t as usize].v;
-            // Edge k = (u, w) with u right of a→b, w left.
-            let (u, w) = (tv[next(k)], tv[prev(k)]);
-            if m.tri[t as usize].c & (1 << k) != 0 {
-                crossed.pop();
-                return (crossed, Obstruction::Constraint(u, w));
-            }
-            let nb = m.tri[t as usize].n[k];
-            if nb == NONE || m.is_ghost(nb) {
-                // Cannot happen for b inside the hull.
-                return (crossed, Obstruction::Stuck);
-            }
-            let kn = m.neighbor_index(nb, t);
-            let v = m.tri[nb as usize].v[kn];
-            if v == b {
-                crossed.push(nb);
-                return (crossed, Obstruction::Vertex(b));
-            }
-            let pv = m.pts[v as usize];
-            let o = orient2d(&pa, &pb, &pv);
-            if o == 0.0 {
-                crossed.push(nb);
-                return (crossed, Obstruction::Vertex(v));
-            }
-            if on_input(v) {
-                return (crossed, Obstruction::OnInput(v));
-            }
-            // nb = [v, w, u] in ccw order starting at v: edges (v,w) opposite u, (u,v) opposite w.
-            t = nb;
-            k = if o > 0.0 {
-                // v left: the segment leaves through (u, v), opposite w.
-                m.index_of(nb, w)
-            } else {
-                // v right: leaves through (v, w), opposite u.
-                m.index_of(nb, u)
-            };
-        }
+        m.walk_segment(a, b, on_input)
     }
 
     /// Makes `(a, v)` an edge by flipping the edges it crosses (Sloan, "A fast algorithm for

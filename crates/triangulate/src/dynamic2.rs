@@ -7,7 +7,7 @@
 //! slot numbering differs). The joint cover uses this to move, add and remove obstacles without
 //! rebuilding.
 
-use crate::mesh2::{GHOST, Inserted, Mesh2, NONE, RemoveVertex, next, prev, strictly_between};
+use crate::mesh2::{GHOST, Inserted, Mesh2, NONE, Obstruction, RemoveVertex, next, prev};
 use crate::predicates::orient2d;
 use crate::tri2::{Built, Triangulation2, build_mesh};
 use crate::{Error, NO_NEIGHBOR};
@@ -292,60 +292,10 @@ impl DynamicCdt2 {
     /// The triangles the open segment `a → b` crosses, in order, if it meets no vertex and no
     /// constrained edge on the way.
     fn trace(&self, a: u32, b: u32) -> Option<Vec<u32>> {
-        let m = &self.mesh;
-        let (pa, pb) = (m.pts[a as usize], m.pts[b as usize]);
-        let mut start = None;
-        for t in m.star(a) {
-            if m.is_ghost(t) {
-                continue;
-            }
-            let k = m.index_of(t, a);
-            let tv = m.tri[t as usize].v;
-            let (u, w) = (tv[next(k)], tv[prev(k)]);
-            let (pu, pw) = (m.pts[u as usize], m.pts[w as usize]);
-            let ou = orient2d(&pa, &pb, &pu);
-            let ow = orient2d(&pa, &pb, &pw);
-            if (ou == 0.0 && strictly_between(&pa, &pb, &pu))
-                || (ow == 0.0 && strictly_between(&pa, &pb, &pw))
-            {
-                return None;
-            }
-            if ou < 0.0 && ow > 0.0 {
-                start = Some((t, k));
-                break;
-            }
+        match self.mesh.walk_segment(a, b, |_| false) {
+            (crossed, Obstruction::Vertex(v)) if v == b && !crossed.is_empty() => Some(crossed),
+            _ => None,
         }
-        let (mut t, mut k) = start?;
-        let mut crossed = Vec::new();
-        for _ in 0..m.slots() {
-            crossed.push(t);
-            let tv = m.tri[t as usize].v;
-            let (u, w) = (tv[next(k)], tv[prev(k)]);
-            if m.tri[t as usize].c & (1 << k) != 0 {
-                return None;
-            }
-            let nb = m.tri[t as usize].n[k];
-            if m.is_ghost(nb) {
-                return None;
-            }
-            let kn = m.neighbor_index(nb, t);
-            let v = m.tri[nb as usize].v[kn];
-            if v == b {
-                crossed.push(nb);
-                return Some(crossed);
-            }
-            let o = orient2d(&pa, &pb, &m.pts[v as usize]);
-            if o == 0.0 {
-                return None;
-            }
-            t = nb;
-            k = if o > 0.0 {
-                m.index_of(nb, w)
-            } else {
-                m.index_of(nb, u)
-            };
-        }
-        None
     }
 
     /// The triangulation as a compact [`Triangulation2`] (vertex ids become point indices; the
