@@ -29,7 +29,7 @@ use finer_triangulate::{DynamicCdt2, NO_NEIGHBOR};
 use crate::build2::{free_area, planar_obstacle_infos};
 use crate::cover::{JointCover, Stats, assemble};
 use crate::mesh::{CellKind, CellMesh, NONE};
-use crate::sample2::{Interior, sample};
+use crate::sample2::{Interior, key, sample};
 use crate::scene::{Geometry, ObstacleId, Planar, PolygonEdit, Scene, WallsMode, apply_edit};
 use crate::{CoverError, DecomposeOptions, default_resolution};
 
@@ -98,10 +98,6 @@ struct Tracked {
 
 /// The owners of a boundary piece with the side of each one's interior.
 type PieceOwners = SmallVec<[(ObstacleId, Interior); 2]>;
-
-fn key(p: &[f64; 2]) -> [u64; 2] {
-    [(p[0] + 0.0).to_bits(), (p[1] + 0.0).to_bits()]
-}
 
 impl IncrementalCover2 {
     /// Decomposes a 2D scene, keeping what later updates need. The resolution stays fixed for
@@ -253,28 +249,10 @@ impl IncrementalCover2 {
                 }
             }
         }
-        let unmap = |id: ObstacleId| -> Option<ObstacleId> {
-            // The inverse of `renumber` on surviving ids.
-            match edit {
-                PolygonEdit::Move { .. } => Some(id),
-                PolygonEdit::Add { .. } => {
-                    if id.0 as usize == n_old + 1 {
-                        None
-                    } else if id.0 as usize > n_old + 1 {
-                        Some(ObstacleId(id.0 - 1))
-                    } else {
-                        Some(id)
-                    }
-                }
-                PolygonEdit::Remove { index } => Some(if id.0 > index as u32 {
-                    ObstacleId(id.0 + 1)
-                } else {
-                    id
-                }),
-            }
-        };
-        let mut affected_old: BTreeSet<ObstacleId> =
-            affected_new.iter().filter_map(|&a| unmap(a)).collect();
+        let mut affected_old: BTreeSet<ObstacleId> = affected_new
+            .iter()
+            .filter_map(|&a| edit.original_id(a, n_old))
+            .collect();
         affected_old.extend(edited_old);
         let touches_box = |p: &Planar, id: Option<ObstacleId>| {
             id.and_then(|id| p.polygon(id)).is_some_and(|poly| {

@@ -56,7 +56,7 @@ struct Edge {
     interior: Interior,
 }
 
-fn key(p: &[f64; 2]) -> [u64; 2] {
+pub(crate) fn key(p: &[f64; 2]) -> [u64; 2] {
     // +0.0 folds -0.0 into 0.0 so equal coordinates share a key.
     [(p[0] + 0.0).to_bits(), (p[1] + 0.0).to_bits()]
 }

@@ -53,7 +53,7 @@ fn fmt_point(p: &[f64]) -> String {
 
 const AXES: [&str; 3] = ["x", "y", "z"];
 
-fn simple_polygon(vertices: &[[f64; 2]], what: &str) -> Result<Vec<P2>, Problem> {
+pub(super) fn simple_polygon(vertices: &[[f64; 2]], what: &str) -> Result<Vec<P2>, Problem> {
     check_numbers(&format!("{what} coordinate"), vertices.iter().flatten())?;
     let n = vertices.len();
     match poly2::check_simple(vertices) {
@@ -261,7 +261,11 @@ fn wall_contacts(pieces: &[(ObstacleId, String, Side)]) -> Vec<[ObstacleId; 2]> 
     out
 }
 
-fn touches_side<const D: usize>(verts: &[[f64; D]], bounds: &Aabb<D>, side: Side) -> bool {
+pub(super) fn touches_side<const D: usize>(
+    verts: &[[f64; D]],
+    bounds: &Aabb<D>,
+    side: Side,
+) -> bool {
     let bound = if side.upper {
         bounds.max[side.axis]
     } else {
@@ -270,7 +274,7 @@ fn touches_side<const D: usize>(verts: &[[f64; D]], bounds: &Aabb<D>, side: Side
     verts.iter().any(|v| v[side.axis] == bound)
 }
 
-fn outside<const D: usize>(verts: &[[f64; D]], bounds: &Aabb<D>) -> Option<String> {
+pub(super) fn outside<const D: usize>(verts: &[[f64; D]], bounds: &Aabb<D>) -> Option<String> {
     verts
         .iter()
         .enumerate()

@@ -8,7 +8,8 @@
 
 use std::collections::BTreeSet;
 
-use super::poly2::{self, PolygonProblem, polygon_relation};
+use super::build::{outside, simple_polygon, touches_side};
+use super::poly2::polygon_relation;
 use super::sweep::Aabb;
 use super::{ObstacleId, PairRelation, Planar, Polygon, ShapeKind};
 
@@ -55,6 +56,24 @@ impl PolygonEdit {
                     std::cmp::Ordering::Greater => Some(ObstacleId(id.0 - 1)),
                 }
             }
+        }
+    }
+
+    /// The inverse of [`Self::renumber`]: the id before the edit of obstacle `id` after it
+    /// (`None` for an added obstacle).
+    pub(crate) fn original_id(&self, id: ObstacleId, polygons: usize) -> Option<ObstacleId> {
+        match *self {
+            PolygonEdit::Move { .. } => Some(id),
+            PolygonEdit::Add { .. } => match (id.0 as usize).cmp(&(polygons + 1)) {
+                std::cmp::Ordering::Less => Some(id),
+                std::cmp::Ordering::Equal => None,
+                std::cmp::Ordering::Greater => Some(ObstacleId(id.0 - 1)),
+            },
+            PolygonEdit::Remove { index } => Some(if id.0 > index as u32 {
+                ObstacleId(id.0 + 1)
+            } else {
+                id
+            }),
         }
     }
 }
@@ -155,12 +174,7 @@ pub(crate) fn apply_edit(
             }
         }
         for w in &walls {
-            let bound = if w.side.upper {
-                plane.bounds.max[w.side.axis]
-            } else {
-                plane.bounds.min[w.side.axis]
-            };
-            if p.vertices.iter().any(|v| v[w.side.axis] == bound) {
+            if touches_side(&p.vertices, &plane.bounds, w.side) {
                 touching.insert([p.id.min(w.id), p.id.max(w.id)]);
             }
         }
@@ -176,46 +190,13 @@ pub(crate) fn apply_edit(
     ))
 }
 
-/// The loader's checks for one polygon: finite, simple, inside the bounds; made
-/// counter-clockwise.
+/// The loader's checks for one polygon (finite, simple, inside the bounds), with its
+/// messages; made counter-clockwise.
 fn check_polygon(p: &mut Polygon, bounds: &Aabb<2>) -> Result<(), String> {
-    let name = &p.name;
-    if let Some(x) = p.vertices.iter().flatten().find(|x| !x.is_finite()) {
-        return Err(format!(
-            "obstacle \"{name}\": the coordinate {x} is not finite"
-        ));
+    let what = format!("obstacle \"{}\"", p.name);
+    p.vertices = simple_polygon(&p.vertices, &what).map_err(|(_, message)| message)?;
+    match outside(&p.vertices, bounds) {
+        Some(problem) => Err(format!("{what}: {problem}")),
+        None => Ok(()),
     }
-    match poly2::check_simple(&p.vertices) {
-        Ok(()) => {}
-        Err(PolygonProblem::TooFew(k)) => {
-            return Err(format!(
-                "obstacle \"{name}\" needs at least 3 vertices, it has {k}"
-            ));
-        }
-        Err(PolygonProblem::Repeated(i, j)) => {
-            return Err(format!(
-                "obstacle \"{name}\": vertices {i} and {j} are the same point"
-            ));
-        }
-        Err(PolygonProblem::Crossing(i, j)) => {
-            return Err(format!(
-                "obstacle \"{name}\" is not simple: edges {i} and {j} meet"
-            ));
-        }
-    }
-    if poly2::orientation(&p.vertices) < 0 {
-        p.vertices.reverse();
-    }
-    if let Some((i, v)) = p
-        .vertices
-        .iter()
-        .enumerate()
-        .find(|(_, v)| !bounds.contains(v))
-    {
-        return Err(format!(
-            "obstacle \"{name}\": vertex {i} ({}, {}) would be outside the bounds",
-            v[0], v[1]
-        ));
-    }
-    Ok(())
 }
