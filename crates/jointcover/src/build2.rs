@@ -122,20 +122,19 @@ pub(crate) fn decompose_planar(
 
 /// The obstacles and walls of a 2D scene's geometry, by id.
 pub(crate) fn planar_obstacle_infos(plane: &Planar) -> Vec<ObstacleInfo> {
-    (1..=plane.obstacle_count() as u32)
-        .map(|i| ObstacleInfo {
-            id: ObstacleId(i),
-            name: plane.name(ObstacleId(i)).unwrap_or("?").to_string(),
-        })
-        .collect()
+    infos(plane.obstacle_count(), |id| plane.name(id))
 }
 
 /// The obstacles and walls of a scene, by id.
 pub(crate) fn obstacle_infos(scene: &Scene) -> Vec<ObstacleInfo> {
-    (1..=scene.obstacle_count() as u32)
+    infos(scene.obstacle_count(), |id| scene.name(id))
+}
+
+fn infos<'a>(count: usize, name: impl Fn(ObstacleId) -> Option<&'a str>) -> Vec<ObstacleInfo> {
+    (1..=count as u32)
         .map(|i| ObstacleInfo {
             id: ObstacleId(i),
-            name: scene.name(ObstacleId(i)).unwrap_or("?").to_string(),
+            name: name(ObstacleId(i)).unwrap_or("?").to_string(),
         })
         .collect()
 }
