@@ -6,30 +6,15 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a failure should panic
 
+mod common;
+
+use common::{finer, s, scene_file};
+
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 use serde_json::{Value, json};
-
-fn finer(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_finer"))
-        .args(args)
-        .output()
-        .expect("run finer")
-}
-
-fn scene_file(name: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../jointcover/scenes")
-        .join(format!("{name}.scene.json"))
-        .to_string_lossy()
-        .into_owned()
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
 
 fn stdout_json(o: &Output) -> Value {
     serde_json::from_slice(&o.stdout).unwrap_or_else(|e| {

@@ -2,15 +2,12 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // test code: a failure should panic
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn finer(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_finer"))
-        .args(args)
-        .output()
-        .expect("run finer")
-}
+use common::finer;
+
+use std::path::{Path, PathBuf};
+use std::process::Output;
 
 fn robot_data(name: &str) -> String {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
