@@ -111,7 +111,7 @@ impl DelaunayMesh3 {
         }
         let seed = match self.mesh.walk(&p, hint) {
             Walk::Inside(t) => {
-                for &v in &self.mesh.tets[t as usize].v {
+                for v in self.mesh.tets[t as usize].v() {
                     if self.mesh.pts[v as usize] == p {
                         self.mesh.created.clear();
                         return Ok(Insertion3::Duplicate(v));
@@ -165,14 +165,14 @@ impl DelaunayMesh3 {
     pub fn tetrahedra(&self) -> impl Iterator<Item = (u32, [u32; 4])> + '_ {
         self.mesh
             .finite_tetrahedra()
-            .map(|t| (t, self.mesh.tets[t as usize].v))
+            .map(|t| (t, self.mesh.tets[t as usize].v()))
     }
 
     /// The vertices of tetrahedron `t` (positively oriented), or `None` if `t` is not a live
     /// tetrahedron.
     pub fn tetrahedron(&self, t: u32) -> Option<[u32; 4]> {
         if self.is_tetrahedron(t) {
-            Some(self.mesh.tets[t as usize].v)
+            Some(self.mesh.tets[t as usize].v())
         } else {
             None
         }
@@ -189,7 +189,7 @@ impl DelaunayMesh3 {
         if !self.is_tetrahedron(t) {
             return None;
         }
-        Some(self.mesh.tets[t as usize].n.map(|u| {
+        Some(self.mesh.tets[t as usize].n().map(|u| {
             let u = u >> 2;
             if self.mesh.is_ghost(u) {
                 NO_NEIGHBOR
@@ -208,7 +208,7 @@ impl DelaunayMesh3 {
         }
         if self.mesh.is_ghost(t) {
             // The finite tetrahedron under a ghost's hull facet has the same finite vertices.
-            Some(self.mesh.tets[t as usize].n[3] >> 2)
+            Some(self.mesh.tets[t as usize].n()[3] >> 2)
         } else {
             Some(t)
         }
@@ -230,12 +230,12 @@ impl DelaunayMesh3 {
         let mut rng = (p[0].to_bits() ^ p[1].to_bits().rotate_left(21)) as u32 | 1;
         match self.mesh.walk_with(&p, hint, &mut rng) {
             Walk::Inside(t) => {
-                let v = self.mesh.tets[t as usize].v;
+                let v = self.mesh.tets[t as usize].v();
                 let q = v.map(|x| &self.mesh.pts[x as usize]);
                 classify_inside(t, v, q, &p)
             }
             Walk::Outside(g) => {
-                let inner = self.mesh.tets[g as usize].n[3];
+                let inner = self.mesh.tets[g as usize].n()[3];
                 Location3::Outside {
                     tetrahedron: inner >> 2,
                     facet: (inner & 3) as u8,
@@ -247,8 +247,8 @@ impl DelaunayMesh3 {
     /// The hull facets as `(tetrahedron, facet)` pairs.
     pub fn hull_facets(&self) -> impl Iterator<Item = (u32, u8)> + '_ {
         self.mesh.ghost_tetrahedra().map(|g| {
-            let inner = self.mesh.tets[g as usize].n[3];
-            debug_assert_eq!(self.mesh.tets[g as usize].v[3], GHOST);
+            let inner = self.mesh.tets[g as usize].n()[3];
+            debug_assert_eq!(self.mesh.tets[g as usize].v()[3], GHOST);
             (inner >> 2, (inner & 3) as u8)
         })
     }

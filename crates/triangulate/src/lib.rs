@@ -41,6 +41,7 @@ mod incremental3;
 mod mesh2;
 mod mesh3;
 pub mod order;
+mod par3;
 pub mod predicates;
 mod tri2;
 mod tri3;

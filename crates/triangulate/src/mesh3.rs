@@ -28,6 +28,9 @@
 //! [`crate::Error::TooManySimplices`] instead of going past it. Slots of deleted tetrahedra are
 //! recycled through a free list, so tetrahedron ids stay valid until the tetrahedron is destroyed.
 
+use std::sync::atomic::AtomicU32;
+use std::sync::atomic::Ordering::Relaxed;
+
 use crate::Error;
 use crate::filter3::{insphere_sos, orient3d_sign};
 
@@ -36,7 +39,7 @@ pub(crate) const GHOST: u32 = u32::MAX;
 /// No tetrahedron / no vertex.
 pub(crate) const NONE: u32 = u32::MAX;
 /// Marks the vertex quadruple of a deleted tetrahedron slot.
-const DEAD: u32 = u32::MAX - 1;
+pub(crate) const DEAD: u32 = u32::MAX - 1;
 /// Largest number of tetrahedron slots (ghosts included): neighbour ids are packed with 2 bits
 /// of facet index into a `u32`.
 pub(crate) const MAX_SLOTS: usize = 1 << 30;
@@ -79,20 +82,20 @@ pub(crate) enum Inserted {
 
 /// A facet on the boundary of the cavity, with the new tetrahedron to build on it.
 #[derive(Debug, Clone, Copy)]
-struct Boundary {
+pub(crate) struct Boundary {
     /// The cavity tetrahedron's vertices with the facet's opposite vertex replaced by the new
     /// point: the new tetrahedron, positively oriented.
-    v: [u32; 4],
+    pub(crate) v: [u32; 4],
     /// Position of the new point in `v` (the index of the boundary facet).
-    k: u8,
+    pub(crate) k: u8,
     /// The packed neighbour outside the cavity across the facet.
-    outside: u32,
+    pub(crate) outside: u32,
 }
 
 /// Open-addressing table from an undirected edge to the new tetrahedron facet waiting for its
 /// partner, reset in O(1) per insertion by a stamp.
 #[derive(Debug, Clone, Default)]
-struct EdgeTable {
+pub(crate) struct EdgeTable {
     /// `(key, value, stamp)`; an entry is live when its stamp is the current one.
     slots: Vec<(u64, u32, u32)>,
     stamp: u32,
@@ -140,16 +143,151 @@ fn edge_key(a: u32, b: u32) -> u64 {
     (u64::from(lo) << 32) | u64::from(hi)
 }
 
+/// Per-thread scratch of a cavity search, kept to avoid allocation per insertion.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct CavityScratch {
+    /// Per slot: 0, or [`IN`] / [`OUT`] during a cavity search (reset after it). One byte per
+    /// slot keeps the array small enough to stay in cache.
+    marks: Vec<u8>,
+    stack: Vec<u32>,
+    /// The tetrahedra in conflict.
+    pub(crate) cavity: Vec<u32>,
+    /// The facets around the cavity.
+    pub(crate) boundary: Vec<Boundary>,
+    table: EdgeTable,
+}
+
+impl CavityScratch {
+    /// Makes room for marks on `slots` tetrahedron slots.
+    pub(crate) fn fit(&mut self, slots: usize) {
+        if self.marks.len() < slots {
+            self.marks.resize(slots + slots / 2 + 16, 0);
+        }
+    }
+
+    /// Clears the marks a (complete or stopped) cavity search left.
+    pub(crate) fn clear_marks(&mut self) {
+        for &t in self.cavity.iter().chain(&self.stack) {
+            self.marks[t as usize] = 0;
+        }
+        for b in &self.boundary {
+            self.marks[(b.outside >> 2) as usize] = 0;
+        }
+    }
+
+    /// Links the new tetrahedra `ids` (one per facet of `self.boundary`, vertices already set)
+    /// to each other and to the outside of the cavity.
+    pub(crate) fn link(&mut self, tets: &[Tet], ids: &[u32]) {
+        link_star(tets, ids, &self.boundary, &mut self.table);
+    }
+}
+
+/// Links the new tetrahedra `ids` of a star (one per facet of `boundary`, vertices already
+/// set) to each other, through `table`, and to the tetrahedra outside the cavity.
+fn link_star(tets: &[Tet], ids: &[u32], boundary: &[Boundary], table: &mut EdgeTable) {
+    table.reset(3 * boundary.len() / 2 + 8);
+    for (&nt, &Boundary { v, k, outside }) in ids.iter().zip(boundary) {
+        let k = k as usize;
+        tets[nt as usize].set_n(k, outside);
+        tets[(outside >> 2) as usize].set_n((outside & 3) as usize, (nt << 2) | k as u32);
+        for (j, others) in OTHER_TWO.iter().enumerate() {
+            if j == k {
+                continue;
+            }
+            let (x, y) = others[k];
+            let here = (nt << 2) | j as u32;
+            if let Some(there) = table.pair(edge_key(v[x], v[y]), here) {
+                tets[nt as usize].set_n(j, there);
+                tets[(there >> 2) as usize].set_n((there & 3) as usize, here);
+            }
+        }
+    }
+}
+
 /// One tetrahedron slot: vertices and packed neighbours side by side, so that one cache line
 /// serves both (the cavity search is bound by memory latency).
-#[derive(Debug, Clone, Copy)]
+///
+/// The fields are atomics so that the parallel insertion phase ([`crate::par3`]) can let two
+/// threads edit disjoint parts of one mesh through a shared reference. All accesses are
+/// `Relaxed` (plain loads and stores on common hardware); the threads never touch the same
+/// word in a phase, and phases are ordered by the thread join.
+#[derive(Debug)]
 #[repr(C, align(32))]
 pub(crate) struct Tet {
     /// Vertices, positively oriented; `[DEAD; 4]` for a free slot.
-    pub(crate) v: [u32; 4],
+    v: [AtomicU32; 4],
     /// Packed neighbours: `n[k] = (u << 2) | m` when `u` is across facet `k` and the same facet
     /// is facet `m` of `u`.
-    pub(crate) n: [u32; 4],
+    n: [AtomicU32; 4],
+}
+
+impl Tet {
+    /// A slot holding vertices `v` and neighbours `n`.
+    pub(crate) fn new(v: [u32; 4], n: [u32; 4]) -> Self {
+        Tet {
+            v: v.map(AtomicU32::new),
+            n: n.map(AtomicU32::new),
+        }
+    }
+
+    /// A free slot.
+    pub(crate) fn dead() -> Self {
+        Tet::new([DEAD; 4], [NONE; 4])
+    }
+
+    /// The vertices.
+    #[inline(always)]
+    pub(crate) fn v(&self) -> [u32; 4] {
+        [
+            self.v[0].load(Relaxed),
+            self.v[1].load(Relaxed),
+            self.v[2].load(Relaxed),
+            self.v[3].load(Relaxed),
+        ]
+    }
+
+    /// Vertex `k`.
+    #[inline(always)]
+    pub(crate) fn vk(&self, k: usize) -> u32 {
+        self.v[k].load(Relaxed)
+    }
+
+    /// The packed neighbours.
+    #[inline(always)]
+    pub(crate) fn n(&self) -> [u32; 4] {
+        [
+            self.n[0].load(Relaxed),
+            self.n[1].load(Relaxed),
+            self.n[2].load(Relaxed),
+            self.n[3].load(Relaxed),
+        ]
+    }
+
+    /// Packed neighbour `k`.
+    #[inline(always)]
+    pub(crate) fn nk(&self, k: usize) -> u32 {
+        self.n[k].load(Relaxed)
+    }
+
+    /// Sets the vertices.
+    #[inline(always)]
+    pub(crate) fn set_v(&self, v: [u32; 4]) {
+        for (slot, x) in self.v.iter().zip(v) {
+            slot.store(x, Relaxed);
+        }
+    }
+
+    /// Sets packed neighbour `k`.
+    #[inline(always)]
+    pub(crate) fn set_n(&self, k: usize, x: u32) {
+        self.n[k].store(x, Relaxed);
+    }
+}
+
+impl Clone for Tet {
+    fn clone(&self) -> Self {
+        Tet::new(self.v(), self.n())
+    }
 }
 
 /// Mutable tetrahedral mesh with ghost tetrahedra (see the module documentation).
@@ -174,11 +312,7 @@ pub(crate) struct Mesh3 {
     // Scratch, kept to avoid allocation per insertion.
     /// Per slot: 0, or [`IN`] / [`OUT`] during a cavity search (reset after it). One byte per
     /// slot keeps the array small enough to stay in cache.
-    mark: Vec<u8>,
-    stack: Vec<u32>,
-    cavity: Vec<u32>,
-    boundary: Vec<Boundary>,
-    table: EdgeTable,
+    scratch: CavityScratch,
     /// Tetrahedra created by the last insertion (the first is the new point's last-touched
     /// tetrahedron).
     pub(crate) created: Vec<u32>,
@@ -226,7 +360,8 @@ impl Mesh3 {
             ) > 0
         );
         let n = pts.len();
-        let cap = 7 * n + 16;
+        // About 6.75 tetrahedra per point, plus the slots the parallel rounds reserve.
+        let cap = 7 * n + n / 2 + 4096;
         let mut m = Mesh3 {
             pts,
             tets: Vec::with_capacity(cap),
@@ -237,11 +372,7 @@ impl Mesh3 {
             ghosts: 0,
             last: 0,
             rng: 0x9e37_79b9,
-            mark: Vec::new(),
-            stack: Vec::new(),
-            cavity: Vec::new(),
-            boundary: Vec::new(),
-            table: EdgeTable::default(),
+            scratch: CavityScratch::default(),
             created: Vec::new(),
         };
         let v = [a, b, c, d];
@@ -258,13 +389,13 @@ impl Mesh3 {
                 if s == u {
                     continue;
                 }
-                let sv = m.tets[s as usize].v;
-                let uv = m.tets[u as usize].v;
+                let sv = m.tets[s as usize].v();
+                let uv = m.tets[u as usize].v();
                 let shared = sv.iter().filter(|x| uv.contains(x)).count();
                 if shared == 3 {
                     let ks = (0..4).find(|&k| !uv.contains(&sv[k])).unwrap_or(0);
                     let ku = (0..4).find(|&k| !sv.contains(&uv[k])).unwrap_or(0);
-                    m.tets[s as usize].n[ks] = (u << 2) | ku as u32;
+                    m.tets[s as usize].set_n(ks, (u << 2) | ku as u32);
                 }
             }
         }
@@ -282,34 +413,60 @@ impl Mesh3 {
             self.ghosts += 1;
         }
         if let Some(t) = self.free.pop() {
-            self.tets[t as usize].v = v;
+            self.tets[t as usize].set_v(v);
             t
         } else {
-            self.tets.push(Tet { v, n: [NONE; 4] });
+            self.tets.push(Tet::new(v, [NONE; 4]));
             (self.tets.len() - 1) as u32
         }
     }
 
     #[inline]
     fn release(&mut self, t: u32) {
-        if self.tets[t as usize].v[3] == GHOST {
+        if self.tets[t as usize].vk(3) == GHOST {
             self.ghosts -= 1;
         }
-        self.tets[t as usize].v = [DEAD; 4];
+        self.tets[t as usize].set_v([DEAD; 4]);
         self.live -= 1;
         self.free.push(t);
+    }
+
+    /// Appends `count` free slots (for the parallel phase to hand out; see [`crate::par3`]).
+    pub(crate) fn grow_dead(&mut self, count: usize) {
+        self.tets.resize_with(self.tets.len() + count, Tet::dead);
+    }
+
+    /// Takes the free-slot list (for the parallel phase).
+    pub(crate) fn take_free(&mut self) -> Vec<u32> {
+        std::mem::take(&mut self.free)
+    }
+
+    /// Adds dead slots to the free-slot list (after the parallel phase).
+    pub(crate) fn give_free(&mut self, slots: Vec<u32>) {
+        self.free.extend(slots);
+    }
+
+    /// Applies the parallel phase's changes to the live and ghost tetrahedron counts.
+    pub(crate) fn adjust_counts(&mut self, live: isize, ghosts: isize) {
+        self.live = self.live.saturating_add_signed(live);
+        self.ghosts = self.ghosts.saturating_add_signed(ghosts);
+    }
+
+    /// Sets the start of the next walk to live tetrahedron `t`.
+    pub(crate) fn set_last(&mut self, t: u32) {
+        self.last = t;
     }
 
     /// Whether slot `t` exists and holds a live tetrahedron.
     #[inline]
     pub(crate) fn is_alive(&self, t: u32) -> bool {
-        (t as usize) < self.tets.len() && self.tets[t as usize].v[0] != DEAD
+        (t as usize) < self.tets.len() && self.tets[t as usize].vk(0) != DEAD
     }
 
     /// Whether live tetrahedron `t` is a ghost.
     #[inline]
     pub(crate) fn is_ghost(&self, t: u32) -> bool {
-        self.tets[t as usize].v[3] == GHOST
+        self.tets[t as usize].vk(3) == GHOST
     }
 
     /// Number of live finite tetrahedra.
@@ -337,7 +494,7 @@ impl Mesh3 {
     pub(crate) fn rebuild_vertex_map(&mut self) {
         self.vt.iter_mut().for_each(|x| *x = NONE);
         for t in 0..self.tets.len() {
-            let v = self.tets[t].v;
+            let v = self.tets[t].v();
             if v[0] == DEAD {
                 continue;
             }
@@ -372,11 +529,29 @@ impl Mesh3 {
     pub(crate) fn walk_with(&self, p: &[f64; 3], hint: u32, rng: &mut u32) -> Walk {
         let mut t = self.start(hint);
         if self.is_ghost(t) {
-            t = self.tets[t as usize].n[3] >> 2;
+            t = self.tets[t as usize].nk(3) >> 2;
         }
+        // Every tetrahedron is allowed, so the walk is never stopped.
+        self.walk_within(p, t, rng, |_| true)
+            .unwrap_or(Walk::Inside(t))
+    }
+
+    /// The walk of [`Self::walk_with`] from live finite tetrahedron `t`, kept to the
+    /// tetrahedra `allowed` accepts: `None` as soon as it would enter another one. `t` itself
+    /// must be allowed. Reads only `t`'s and the allowed tetrahedra's neighbours.
+    #[inline]
+    pub(crate) fn walk_within(
+        &self,
+        p: &[f64; 3],
+        mut t: u32,
+        rng: &mut u32,
+        allowed: impl Fn(u32) -> bool,
+    ) -> Option<Walk> {
         let mut came_from = NONE;
         loop {
-            let v = self.tets[t as usize].v;
+            let tet = &self.tets[t as usize];
+            let v = tet.v();
+            let n = tet.n();
             let q = [
                 &self.pts[v[0] as usize],
                 &self.pts[v[1] as usize],
@@ -387,15 +562,18 @@ impl Mesh3 {
             let mut moved = false;
             for i in 0..4 {
                 let k = (r + i) & 3;
-                let nb = self.tets[t as usize].n[k] >> 2;
+                let nb = n[k] >> 2;
                 if nb == came_from {
                     continue;
                 }
                 let mut s = q;
                 s[k] = p;
                 if orient3d_sign(s[0], s[1], s[2], s[3]) < 0 {
+                    if !allowed(nb) {
+                        return None;
+                    }
                     if self.is_ghost(nb) {
-                        return Walk::Outside(nb);
+                        return Some(Walk::Outside(nb));
                     }
                     came_from = t;
                     t = nb;
@@ -405,7 +583,7 @@ impl Mesh3 {
             }
             if !moved {
                 // The facet we came through need not be re-tested: p is on its far side or on it.
-                return Walk::Inside(t);
+                return Some(Walk::Inside(t));
             }
         }
     }
@@ -432,13 +610,13 @@ impl Mesh3 {
     /// is ever built.
     #[inline]
     pub(crate) fn in_conflict(&self, t: u32, p: &[f64; 3]) -> bool {
-        let v = self.tets[t as usize].v;
+        let v = self.tets[t as usize].v();
         let a = &self.pts[v[0] as usize];
         let b = &self.pts[v[1] as usize];
         let c = &self.pts[v[2] as usize];
         if v[3] == GHOST {
-            let inner = self.tets[t as usize].n[3] >> 2;
-            let w = self.tets[inner as usize].v.map(|x| &self.pts[x as usize]);
+            let inner = self.tets[t as usize].nk(3) >> 2;
+            let w = self.tets[inner as usize].v().map(|x| &self.pts[x as usize]);
             ghost_conflict(a, b, c, w, p)
         } else {
             insphere_sos(a, b, c, &self.pts[v[3] as usize], p) > 0
@@ -455,7 +633,7 @@ impl Mesh3 {
         let p = self.pts[i as usize];
         let seed = match self.walk(&p, self.last) {
             Walk::Inside(t) => {
-                for &v in &self.tets[t as usize].v {
+                for v in self.tets[t as usize].v() {
                     if self.pts[v as usize] == p {
                         return Ok(Inserted::Duplicate(v));
                     }
@@ -471,49 +649,40 @@ impl Mesh3 {
     /// Bowyer–Watson insertion of point `i`, not yet a vertex, whose conflict region contains
     /// tetrahedron `seed`.
     pub(crate) fn insert_from_seed(&mut self, i: u32, seed: u32) -> Result<(), Error> {
-        let mut marks = std::mem::take(&mut self.mark);
-        let mut stack = std::mem::take(&mut self.stack);
-        let mut cavity = std::mem::take(&mut self.cavity);
-        let mut boundary = std::mem::take(&mut self.boundary);
-        if marks.len() < self.tets.len() {
-            marks.resize(self.tets.len() + self.tets.len() / 2 + 16, 0);
-        }
-        self.search_cavity(
-            i,
-            seed,
-            marks.as_mut_slice(),
-            &mut stack,
-            &mut cavity,
-            &mut boundary,
-        );
-        for &t in &cavity {
-            marks[t as usize] = 0;
-        }
-        for b in &boundary {
-            marks[(b.outside >> 2) as usize] = 0;
-        }
-        let result = self.apply_cavity(&cavity, &boundary);
-        self.mark = marks;
-        self.stack = stack;
-        self.cavity = cavity;
-        self.boundary = boundary;
+        let mut scratch = std::mem::take(&mut self.scratch);
+        scratch.fit(self.tets.len());
+        // Every tetrahedron is allowed, so the search always completes.
+        let _complete = self.search_cavity(i, seed, &mut scratch, |_| true);
+        scratch.clear_marks();
+        let result = self.apply_cavity(&mut scratch);
+        self.scratch = scratch;
         result
     }
 
     /// Finds the conflict region of point `i` grown from `seed` (which must be in conflict):
     /// the tetrahedra to destroy in `cavity`, the facets around them in `boundary`. Reads the
     /// mesh only; `marks` must be 0 for every slot and is left marked on the cavity and the
-    /// tetrahedra across its boundary.
-    fn search_cavity(
+    /// tetrahedra across its boundary (see [`CavityScratch::clear_marks`]).
+    ///
+    /// Returns `false`, with the search incomplete, if a tetrahedron in conflict is not
+    /// `allowed`; only allowed tetrahedra (and `seed`, which must be allowed) have their
+    /// neighbours read.
+    #[inline]
+    pub(crate) fn search_cavity(
         &self,
         i: u32,
         seed: u32,
-        marks: &mut [u8],
-        stack: &mut Vec<u32>,
-        cavity: &mut Vec<u32>,
-        boundary: &mut Vec<Boundary>,
-    ) {
+        scratch: &mut CavityScratch,
+        allowed: impl Fn(u32) -> bool,
+    ) -> bool {
         let p = self.pts[i as usize];
+        let CavityScratch {
+            marks,
+            stack,
+            cavity,
+            boundary,
+            ..
+        } = scratch;
         cavity.clear();
         boundary.clear();
         stack.clear();
@@ -521,8 +690,9 @@ impl Mesh3 {
         stack.push(seed);
         while let Some(t) = stack.pop() {
             cavity.push(t);
-            let tet = self.tets[t as usize];
-            for (k, &nbp) in tet.n.iter().enumerate() {
+            let tet = &self.tets[t as usize];
+            let tv = tet.v();
+            for (k, nbp) in tet.n().into_iter().enumerate() {
                 let nb = nbp >> 2;
                 let m = marks[nb as usize];
                 if m == IN {
@@ -531,10 +701,14 @@ impl Mesh3 {
                 let conflict = m != OUT && self.in_conflict(nb, &p);
                 if conflict {
                     marks[nb as usize] = IN;
+                    if !allowed(nb) {
+                        stack.push(nb);
+                        return false;
+                    }
                     stack.push(nb);
                 } else {
                     marks[nb as usize] = OUT;
-                    let mut v = tet.v;
+                    let mut v = tv;
                     v[k] = i;
                     boundary.push(Boundary {
                         v,
@@ -544,45 +718,39 @@ impl Mesh3 {
                 }
             }
         }
+        true
     }
 
-    /// Replaces the tetrahedra of `cavity` by the star of the new point on `boundary` (both from
-    /// [`Self::search_cavity`] on the current mesh).
+    /// Replaces the tetrahedra of `scratch.cavity` by the star of the new point on
+    /// `scratch.boundary` (both from [`Self::search_cavity`] on the current mesh).
     ///
     /// # Errors
     ///
     /// [`Error::TooManySimplices`] if the mesh would outgrow [`MAX_SLOTS`]; the mesh is then
     /// unchanged.
-    fn apply_cavity(&mut self, cavity: &[u32], boundary: &[Boundary]) -> Result<(), Error> {
-        let needed = boundary.len();
-        let reusable = cavity.len() + self.free.len();
+    fn apply_cavity(&mut self, scratch: &mut CavityScratch) -> Result<(), Error> {
+        let needed = scratch.boundary.len();
+        let reusable = scratch.cavity.len() + self.free.len();
         if needed > reusable && self.tets.len() + (needed - reusable) > MAX_SLOTS {
             return Err(Error::TooManySimplices { max: MAX_SLOTS });
         }
-        for &t in cavity {
+        for &t in &scratch.cavity {
             self.release(t);
         }
-        self.table.reset(3 * needed / 2 + 8);
         self.created.clear();
-        for &Boundary { v, k, outside } in boundary {
-            let k = k as usize;
-            let nt = self.alloc(v);
+        for b in &scratch.boundary {
+            let nt = self.alloc(b.v);
             self.created.push(nt);
-            self.tets[nt as usize].n[k] = outside;
-            self.tets[(outside >> 2) as usize].n[(outside & 3) as usize] = (nt << 2) | k as u32;
-            for (j, others) in OTHER_TWO.iter().enumerate() {
-                if j == k {
-                    continue;
-                }
-                let (x, y) = others[k];
-                let here = (nt << 2) | j as u32;
-                if let Some(there) = self.table.pair(edge_key(v[x], v[y]), here) {
-                    self.tets[nt as usize].n[j] = there;
-                    self.tets[(there >> 2) as usize].n[(there & 3) as usize] = here;
-                }
-            }
-            if self.track_vertices {
-                for &x in &v {
+        }
+        link_star(
+            &self.tets,
+            &self.created,
+            &scratch.boundary,
+            &mut scratch.table,
+        );
+        if self.track_vertices {
+            for (&nt, b) in self.created.iter().zip(&scratch.boundary) {
+                for &x in &b.v {
                     if x != GHOST {
                         self.vt[x as usize] = nt;
                     }
@@ -596,15 +764,18 @@ impl Mesh3 {
     /// Renames vertex `v` to `labels[v]` and replaces the points by `pts` (given in the new
     /// labels). `labels` must be a permutation of the vertex ids.
     pub(crate) fn relabel(&mut self, labels: &[u32], pts: Vec<[f64; 3]>) {
-        for v in self.tets.iter_mut().map(|t| &mut t.v) {
+        for tet in &self.tets {
+            let v = tet.v();
             if v[0] == DEAD {
                 continue;
             }
-            for x in v.iter_mut() {
-                if *x != GHOST {
-                    *x = labels[*x as usize];
+            tet.set_v(v.map(|x| {
+                if x == GHOST {
+                    GHOST
+                } else {
+                    labels[x as usize]
                 }
-            }
+            }));
         }
         self.pts = pts;
         self.vt = vec![NONE; self.pts.len()];
@@ -626,7 +797,7 @@ impl Mesh3 {
     /// Iterates over live finite tetrahedron ids.
     pub(crate) fn finite_tetrahedra(&self) -> impl Iterator<Item = u32> + '_ {
         (0..self.tets.len() as u32).filter(move |&t| {
-            let v = self.tets[t as usize].v;
+            let v = self.tets[t as usize].v();
             v[0] != DEAD && v[3] != GHOST
         })
     }
@@ -634,7 +805,7 @@ impl Mesh3 {
     /// Iterates over live ghost tetrahedron ids.
     pub(crate) fn ghost_tetrahedra(&self) -> impl Iterator<Item = u32> + '_ {
         (0..self.tets.len() as u32).filter(move |&t| {
-            let v = self.tets[t as usize].v;
+            let v = self.tets[t as usize].v();
             v[0] != DEAD && v[3] == GHOST
         })
     }

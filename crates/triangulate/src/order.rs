@@ -234,23 +234,32 @@ pub(crate) fn brio_order(keys: &[u64], seed: u64) -> Vec<u32> {
     items.into_iter().map(|(_, i)| i).collect()
 }
 
-fn multiscale_sort<T: Ord + Send>(items: &mut [T]) {
-    let mut end = items.len();
-    // Iterate instead of recursing: sort the tail of each round, then shrink to its head.
+/// The BRIO rounds of `n` items, first to last, as index ranges of the insertion order: each
+/// round is sorted along the curve on its own; the first rounds are small.
+pub(crate) fn brio_rounds(n: usize) -> Vec<std::ops::Range<usize>> {
+    let mut rounds = Vec::new();
+    let mut end = n;
     while end > 0 {
-        let round = &mut items[..end];
         let head = if end <= THRESHOLD {
             0
         } else {
             (end as f64 * RATIO) as usize
         };
-        let tail = &mut round[head..];
+        rounds.push(head..end);
+        end = head;
+    }
+    rounds.reverse();
+    rounds
+}
+
+fn multiscale_sort<T: Ord + Send>(items: &mut [T]) {
+    for round in brio_rounds(items.len()) {
+        let tail = &mut items[round];
         if tail.len() >= PARALLEL_THRESHOLD {
             tail.par_sort_unstable();
         } else {
             tail.sort_unstable();
         }
-        end = head;
     }
 }
 
@@ -281,7 +290,14 @@ pub fn insertion_order_2d(points: &[[f64; 2]]) -> Vec<u32> {
 
 /// The insertion order finer uses for a 3D point set: BRIO rounds along a Hilbert curve.
 pub fn insertion_order_3d(points: &[[f64; 3]]) -> Vec<u32> {
-    brio_order(&hilbert_keys_3d(points), 0x005e_ed3d)
+    insertion_order_3d_with_keys(points).0
+}
+
+/// [`insertion_order_3d`] and the points' Hilbert keys (in input order): within each round of
+/// [`brio_rounds`], the order sorts the keys.
+pub(crate) fn insertion_order_3d_with_keys(points: &[[f64; 3]]) -> (Vec<u32>, Vec<u64>) {
+    let keys = hilbert_keys_3d(points);
+    (brio_order(&keys, 0x005e_ed3d), keys)
 }
 
 #[cfg(test)]
@@ -369,5 +385,29 @@ mod tests {
         let mut sorted = a.clone();
         sorted.sort_unstable();
         assert!(sorted.iter().enumerate().all(|(i, &v)| i as u32 == v));
+    }
+
+    #[test]
+    fn rounds_tile_the_order_and_each_is_sorted_along_the_curve() {
+        for n in [0, 1, 63, 64, 65, 1000, 40_000] {
+            let rounds = brio_rounds(n);
+            let mut next = 0;
+            for r in &rounds {
+                assert_eq!(r.start, next);
+                assert!(r.end > r.start);
+                next = r.end;
+            }
+            assert_eq!(next, n);
+        }
+        let mut rng = SplitMix64::new(2);
+        let pts: Vec<[f64; 3]> = (0..40_000)
+            .map(|_| [0, 1, 2].map(|_| rng.next_u64() as f64))
+            .collect();
+        let (order, keys) = insertion_order_3d_with_keys(&pts);
+        assert_eq!(order, insertion_order_3d(&pts));
+        for r in brio_rounds(pts.len()) {
+            let round: Vec<u64> = order[r].iter().map(|&i| keys[i as usize]).collect();
+            assert!(round.windows(2).all(|w| w[0] <= w[1]));
+        }
     }
 }

@@ -4,8 +4,11 @@ use num_bigint::BigInt;
 use num_traits::Zero;
 
 use crate::filter3::orient3d_sign;
-use crate::mesh3::{FACET_OUT, GHOST, Inserted, Mesh3};
-use crate::order::insertion_order_3d;
+use rayon::prelude::*;
+
+use crate::mesh3::{DEAD, FACET_OUT, GHOST, Mesh3};
+use crate::order::{brio_rounds, insertion_order_3d_with_keys};
+use crate::par3::{PARALLEL_ROUND, insert_round, insert_sequentially};
 use crate::predicates::{insphere_sos, orient2d, orient3d};
 use crate::{Error, NO_NEIGHBOR, ValidationError};
 
@@ -120,19 +123,33 @@ pub(crate) struct Built {
 /// order (so that the points of nearby tetrahedra are near in memory, which matters more than
 /// anything else for speed); [`Built::order`] maps back. The vertex → tetrahedron map is not
 /// maintained during the build.
+///
+/// Rounds of at least [`PARALLEL_ROUND`] points are inserted on two threads
+/// ([`crate::par3`]).
 pub(crate) fn build_mesh(points: &[[f64; 3]]) -> Result<Built, Error> {
+    build_mesh_with(points, PARALLEL_ROUND)
+}
+
+/// [`build_mesh`], inserting rounds of at least `parallel_round` points on two threads.
+pub(crate) fn build_mesh_with(points: &[[f64; 3]], parallel_round: usize) -> Result<Built, Error> {
     crate::check_points(points)?;
-    let order = insertion_order_3d(points);
+    let (order, keys) = insertion_order_3d_with_keys(points);
     let sorted: Vec<[f64; 3]> = order.iter().map(|&i| points[i as usize]).collect();
     let [a, b, c, d] = initial_tetrahedron(points, &sorted)?;
     let mut representative: Vec<u32> = (0..points.len() as u32).collect();
     let mut mesh = Mesh3::new(sorted, a, b, c, d);
     mesh.set_track_vertices(false);
-    for i in 0..order.len() as u32 {
-        if i == a || i == b || i == c || i == d {
-            continue;
-        }
-        if let Inserted::Duplicate(v) = mesh.insert(i)? {
+    // Keys in insertion order: each round's are sorted.
+    let keys: Vec<u64> = order.iter().map(|&i| keys[i as usize]).collect();
+    let skip = [a, b, c, d];
+    for round in brio_rounds(order.len()) {
+        let duplicates = if round.len() >= parallel_round {
+            insert_round(&mut mesh, round, &keys, skip)?
+        } else {
+            let points = (round.start as u32..round.end as u32).filter(|i| !skip.contains(i));
+            insert_sequentially(&mut mesh, points)?
+        };
+        for (i, v) in duplicates {
             representative[order[i as usize] as usize] = order[v as usize];
         }
     }
@@ -211,6 +228,9 @@ fn initial_tetrahedron(points: &[[f64; 3]], sorted: &[[f64; 3]]) -> Result<[u32;
     Err(degenerate("plane"))
 }
 
+/// Slots per parallel task when compacting a mesh.
+const COMPACT_CHUNK: usize = 1 << 16;
+
 impl Triangulation3 {
     /// Compacts a mesh: finite tetrahedra only, neighbours across the hull become
     /// [`NO_NEIGHBOR`], ghosts become the hull facets. Vertex `v` of the mesh becomes
@@ -227,15 +247,42 @@ impl Triangulation3 {
             None => v,
         };
         let slots = mesh.slots();
+        let is_finite = |t: &u32| {
+            let v = mesh.tets[*t as usize].v();
+            v[0] != DEAD && v[3] != GHOST
+        };
+        let ids: Vec<u32> = (0..slots as u32)
+            .into_par_iter()
+            .with_min_len(COMPACT_CHUNK)
+            .filter(is_finite)
+            .collect();
+        // compact[slot] = the slot's finite tetrahedron's new id; `ids` is increasing, so each
+        // chunk of slots finds its tetrahedra as one run of `ids`.
         let mut compact = vec![NO_NEIGHBOR; slots];
-        let mut tetrahedra = Vec::with_capacity(mesh.finite_count());
-        for t in mesh.finite_tetrahedra() {
-            compact[t as usize] = tetrahedra.len() as u32;
-            tetrahedra.push(relabel(mesh.tets[t as usize].v));
-        }
-        let neighbors: Vec<[u32; 4]> = mesh
-            .finite_tetrahedra()
-            .map(|t| mesh.tets[t as usize].n.map(|u| compact[(u >> 2) as usize]))
+        compact
+            .par_chunks_mut(COMPACT_CHUNK)
+            .enumerate()
+            .for_each(|(c, chunk)| {
+                let lo = (c * COMPACT_CHUNK) as u32;
+                let first = ids.partition_point(|&t| t < lo);
+                for (j, &t) in ids[first..].iter().enumerate() {
+                    match chunk.get_mut((t - lo) as usize) {
+                        Some(slot) => *slot = (first + j) as u32,
+                        None => break,
+                    }
+                }
+            });
+        let tetrahedra: Vec<[u32; 4]> = ids
+            .par_iter()
+            .map(|&t| relabel(mesh.tets[t as usize].v()))
+            .collect();
+        let neighbors: Vec<[u32; 4]> = ids
+            .par_iter()
+            .map(|&t| {
+                mesh.tets[t as usize]
+                    .n()
+                    .map(|u| compact[(u >> 2) as usize])
+            })
             .collect();
         let n = points.len();
         let mut vertex_tetrahedron = vec![NO_NEIGHBOR; n];
@@ -256,11 +303,17 @@ impl Triangulation3 {
                 vertex_tetrahedron[i] = vertex_tetrahedron[r];
             }
         }
-        let mut hull = Vec::with_capacity(mesh.ghost_count());
-        for g in mesh.ghost_tetrahedra() {
-            let v = relabel(mesh.tets[g as usize].v);
-            hull.push(canonical_triangle([v[0], v[1], v[2]]));
-        }
+        let hull: Vec<[u32; 3]> = (0..slots as u32)
+            .into_par_iter()
+            .with_min_len(COMPACT_CHUNK)
+            .filter_map(|g| {
+                let v = mesh.tets[g as usize].v();
+                (v[0] != DEAD && v[3] == GHOST).then(|| {
+                    let v = relabel(v);
+                    canonical_triangle([v[0], v[1], v[2]])
+                })
+            })
+            .collect();
         Triangulation3 {
             points,
             representative: rep,
