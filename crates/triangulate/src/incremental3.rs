@@ -130,13 +130,51 @@ impl DelaunayMesh3 {
         Ok(Insertion3::Vertex(i))
     }
 
+    /// Removes vertex `v`: its point stays in [`points`](Self::points) (a later insertion of the
+    /// same point makes a new vertex), and the tetrahedra around it are replaced by the
+    /// Delaunay tetrahedra of the remaining points. [`created`](Self::created) lists the new
+    /// tetrahedra; the rest of the mesh is unchanged.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::NotAVertex`] if `v` is not a vertex (out of range, removed already, or a
+    /// duplicate); [`Error::CannotRemove`] if the vertices around `v` lie in one plane (removing
+    /// `v` would leave a flat hole, or fewer than four points spanning space);
+    /// [`Error::TooManySimplices`]. The mesh is unchanged after an error.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use finer_triangulate::DelaunayMesh3;
+    ///
+    /// let mut cube: Vec<[f64; 3]> = (0..8)
+    ///     .map(|i| [(i & 1) as f64, (i >> 1 & 1) as f64, (i >> 2) as f64])
+    ///     .collect();
+    /// cube.push([0.5, 0.5, 0.5]);
+    /// let mut mesh = DelaunayMesh3::new(&cube)?;
+    /// assert_eq!(mesh.tetrahedron_count(), 12);
+    /// mesh.remove(8)?;
+    /// mesh.validate()?;
+    /// assert!(mesh.tetrahedron_count() >= 5); // a cube needs at least five
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn remove(&mut self, v: u32) -> Result<(), Error> {
+        if self.representative.get(v as usize) != Some(&v) {
+            return Err(Error::NotAVertex { vertex: v });
+        }
+        self.mesh.remove_vertex(v)?;
+        self.representative[v as usize] = NO_NEIGHBOR;
+        Ok(())
+    }
+
     /// All points: vertices and the duplicates given to [`new`](Self::new), by index.
     pub fn points(&self) -> &[[f64; 3]] {
         &self.mesh.pts
     }
 
     /// The vertex standing for point `i` (`i` itself unless it was a duplicate in the input of
-    /// [`new`](Self::new)).
+    /// [`new`](Self::new)); [`NO_NEIGHBOR`] once `i` was [`remove`](Self::remove)d (a duplicate
+    /// of a removed vertex still names that vertex).
     ///
     /// # Panics
     ///

@@ -43,6 +43,7 @@ mod mesh3;
 pub mod order;
 mod par3;
 pub mod predicates;
+mod remove3;
 mod tri2;
 mod tri3;
 
@@ -120,6 +121,20 @@ pub enum Error {
     TooManySimplices {
         /// The maximum number of tetrahedra (ghosts included).
         max: usize,
+    },
+    /// The point to remove is not a vertex of the triangulation.
+    #[error("point {vertex} is not a vertex")]
+    NotAVertex {
+        /// The point's index.
+        vertex: u32,
+    },
+    /// A vertex cannot be removed.
+    #[error("vertex {vertex} cannot be removed: {reason}")]
+    CannotRemove {
+        /// The vertex's index.
+        vertex: u32,
+        /// Why.
+        reason: &'static str,
     },
     /// A constraint segment refers to a missing point or joins a point to itself.
     #[error("constraint {index} ({a}, {b}): {problem}")]

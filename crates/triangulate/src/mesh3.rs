@@ -407,7 +407,7 @@ impl Mesh3 {
     }
 
     #[inline]
-    fn alloc(&mut self, v: [u32; 4]) -> u32 {
+    pub(crate) fn alloc(&mut self, v: [u32; 4]) -> u32 {
         self.live += 1;
         if v[3] == GHOST {
             self.ghosts += 1;
@@ -422,7 +422,7 @@ impl Mesh3 {
     }
 
     #[inline]
-    fn release(&mut self, t: u32) {
+    pub(crate) fn release(&mut self, t: u32) {
         if self.tets[t as usize].vk(3) == GHOST {
             self.ghosts -= 1;
         }
@@ -477,6 +477,11 @@ impl Mesh3 {
     /// Number of live ghost tetrahedra (= hull facets).
     pub(crate) fn ghost_count(&self) -> usize {
         self.ghosts
+    }
+
+    /// Number of free slots.
+    pub(crate) fn free_len(&self) -> usize {
+        self.free.len()
     }
 
     /// Number of slots (for sizing per-tetrahedron arrays).

@@ -295,12 +295,22 @@ impl Triangulation3 {
         for (i, &r) in representative.iter().enumerate().take(n) {
             if (r as usize) < n {
                 rep[i] = r;
+            } else if r == NO_NEIGHBOR {
+                rep[i] = NO_NEIGHBOR;
             }
         }
         for i in 0..n {
-            let r = rep[i] as usize;
-            if r != i {
-                vertex_tetrahedron[i] = vertex_tetrahedron[r];
+            // A duplicate of a removed vertex is removed with it.
+            if rep[i] != NO_NEIGHBOR && rep[rep[i] as usize] == NO_NEIGHBOR {
+                rep[i] = NO_NEIGHBOR;
+            }
+        }
+        for i in 0..n {
+            let r = rep[i];
+            if r == NO_NEIGHBOR {
+                vertex_tetrahedron[i] = NO_NEIGHBOR;
+            } else if r as usize != i {
+                vertex_tetrahedron[i] = vertex_tetrahedron[r as usize];
             }
         }
         let hull: Vec<[u32; 3]> = (0..slots as u32)
@@ -341,7 +351,8 @@ impl Triangulation3 {
         &self.neighbors
     }
 
-    /// A tetrahedron incident to the vertex that stands for point `i`.
+    /// A tetrahedron incident to the vertex that stands for point `i` ([`NO_NEIGHBOR`] for a
+    /// point removed from a [`crate::DelaunayMesh3`]).
     ///
     /// # Panics
     ///
@@ -359,7 +370,8 @@ impl Triangulation3 {
     }
 
     /// The index of the point that stands for input point `i`: `i` itself, or for a duplicate the
-    /// earlier-inserted point with the same coordinates.
+    /// earlier-inserted point with the same coordinates; [`NO_NEIGHBOR`] for a point removed
+    /// from a [`crate::DelaunayMesh3`] (and its duplicates), which is not in the triangulation.
     ///
     /// # Panics
     ///
@@ -373,7 +385,7 @@ impl Triangulation3 {
         self.representative
             .iter()
             .enumerate()
-            .filter(|(i, r)| *i as u32 != **r)
+            .filter(|(i, r)| *i as u32 != **r && **r != NO_NEIGHBOR)
             .map(|(i, &r)| (i as u32, r))
     }
 
@@ -555,7 +567,11 @@ fn validate(tri: &Triangulation3) -> Result<(), ValidationError> {
         }
     }
     for (i, &r) in tri.representative.iter().enumerate() {
-        if r as usize == i {
+        if r == NO_NEIGHBOR {
+            if used[i] || tri.vertex_tetrahedron[i] != NO_NEIGHBOR {
+                return fail(format!("point {i} is marked removed but is a vertex"));
+            }
+        } else if r as usize == i {
             if !used[i] {
                 return fail(format!("point {i} is neither a vertex nor a duplicate"));
             }
@@ -568,6 +584,9 @@ fn validate(tri: &Triangulation3) -> Result<(), ValidationError> {
     }
     for (i, &t) in tri.vertex_tetrahedron.iter().enumerate() {
         let r = tri.representative[i];
+        if r == NO_NEIGHBOR {
+            continue;
+        }
         if t as usize >= nt || !tri.tetrahedra[t as usize].contains(&r) {
             return fail(format!("vertex_tetrahedron of point {i} is wrong"));
         }

@@ -232,3 +232,84 @@ proptest! {
         prop_assert_eq!(m.hull_facet_count(), m.to_triangulation().hull().len());
     }
 }
+
+/// Removes vertices of `DelaunayMesh3::new(points)` in an order drawn from `seed`, checking
+/// after each removal that the mesh is valid and equals `delaunay_3d` of the points left; a
+/// removal may be refused only when the vertices left around it are coplanar.
+#[allow(clippy::unwrap_used)]
+fn check_removal(points: &[[f64; 3]], seed: u64) -> Result<(), TestCaseError> {
+    let Ok(mut m) = DelaunayMesh3::new(points) else {
+        return Ok(());
+    };
+    let mut alive: Vec<bool> = (0..points.len() as u32)
+        .map(|i| m.representative(i) == i)
+        .collect();
+    let mut order: Vec<u32> = (0..points.len() as u32)
+        .filter(|&i| alive[i as usize])
+        .collect();
+    let mut r = seed | 1;
+    for i in (1..order.len()).rev() {
+        r ^= r << 13;
+        r ^= r >> 7;
+        r ^= r << 17;
+        order.swap(i, (r % (i as u64 + 1)) as usize);
+    }
+    for v in order {
+        match m.remove(v) {
+            Ok(()) => {
+                alive[v as usize] = false;
+                prop_assert!(m.vertex_tetrahedron(v).is_none());
+                for c in m.created() {
+                    prop_assert!(!m.tetrahedron(c).unwrap().contains(&v));
+                }
+                let again = matches!(m.remove(v), Err(Error::NotAVertex { .. }));
+                prop_assert!(again);
+            }
+            Err(Error::CannotRemove { .. }) => {
+                // Allowed only when the points left would span no volume.
+                let rest: Vec<[f64; 3]> = points
+                    .iter()
+                    .zip(&alive)
+                    .enumerate()
+                    .filter(|&(i, (_, &a))| a && i as u32 != v)
+                    .map(|(_, (p, _))| *p)
+                    .collect();
+                prop_assert!(all_coplanar(&rest), "removing {} refused", v);
+                continue;
+            }
+            Err(e) => return Err(TestCaseError::fail(format!("remove {v}: {e}"))),
+        }
+        let left: Vec<[f64; 3]> = points
+            .iter()
+            .zip(&alive)
+            .filter(|&(_, &a)| a)
+            .map(|(p, _)| *p)
+            .collect();
+        let t = m.to_triangulation();
+        t.validate()
+            .map_err(|e| TestCaseError::fail(format!("after removing {v}: {e}")))?;
+        let fresh = delaunay_3d(&left).map_err(|e| TestCaseError::fail(e.to_string()))?;
+        prop_assert_eq!(tetra_set(&t), tetra_set(&fresh), "after removing {}", v);
+        prop_assert_eq!(m.hull_facet_count(), fresh.hull().len());
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(cases(48))]
+
+    /// `DelaunayMesh3::remove` leaves the Delaunay tetrahedralization of the points left, on
+    /// degenerate lattices (duplicates, cospherical and coplanar sets), points in general
+    /// position and cube surfaces (hull vertices on facets and edges).
+    #[test]
+    fn removal_leaves_the_delaunay_tetrahedralization_of_the_rest(
+        lattice_points in lattice(24),
+        float_points in floats(40),
+        surface_points in cube_surface(30),
+        seed in any::<u64>(),
+    ) {
+        check_removal(&lattice_points, seed)?;
+        check_removal(&float_points, seed)?;
+        check_removal(&surface_points, seed)?;
+    }
+}

@@ -263,3 +263,32 @@ fn tiny_and_huge_coordinates() {
         delaunay_3d(&g).unwrap().validate().unwrap();
     }
 }
+
+/// Removing many vertices, interior and on the hull, from uniform points and from a grid (every
+/// removal a cospherical tie): the result is the tetrahedralization of the points left.
+#[test]
+fn many_removals() {
+    let (n, g) = if stress() { (50_000, 20) } else { (4_000, 8) };
+    for pts in [uniform(n, 21), grid(g)] {
+        let mut m = DelaunayMesh3::new(&pts).unwrap();
+        let mut r = Rng(22);
+        let mut alive = vec![true; pts.len()];
+        for _ in 0..pts.len() / 3 {
+            let v = r.below(pts.len() as u64) as u32;
+            if alive[v as usize] {
+                m.remove(v).unwrap();
+                alive[v as usize] = false;
+            }
+        }
+        let t = m.to_triangulation();
+        t.validate().unwrap();
+        let left: Vec<[f64; 3]> = pts
+            .iter()
+            .zip(&alive)
+            .filter(|&(_, &a)| a)
+            .map(|(p, _)| *p)
+            .collect();
+        assert_eq!(tetra_set(&t), tetra_set(&delaunay_3d(&left).unwrap()));
+        assert_eq!(t.duplicates().count(), 0);
+    }
+}
