@@ -40,6 +40,9 @@ fn bench(c: &mut Criterion) {
         1e3 * s.seconds_local,
         1e3 * s.seconds_assemble
     );
+    for (name, seconds) in &s.phases {
+        eprintln!("  {name}: {:.3} ms", 1e3 * seconds);
+    }
 }
 
 criterion_group!(benches, bench);

@@ -21,6 +21,11 @@ fn total_order_key(x: f64) -> u64 {
 /// vertices rotated to start at its smallest (orientation kept), and triangles in
 /// lexicographic order of their vertex lists.
 pub(crate) fn canonical_planar(mesh: CellMesh) -> CellMesh {
+    canonical_planar_with_orders(mesh).0
+}
+
+/// [`canonical_planar`], with the old index of every new point and of every new cell.
+pub(crate) fn canonical_planar_with_orders(mesh: CellMesh) -> (CellMesh, Vec<u32>, Vec<u32>) {
     let n = mesh.points.len();
     let mut order: Vec<u32> = (0..n as u32).collect();
     order.par_sort_unstable_by_key(|&a| {
@@ -71,7 +76,7 @@ pub(crate) fn canonical_planar(mesh: CellMesh) -> CellMesh {
     }
     let owners: Vec<&[crate::scene::ObstacleId]> = order.iter().map(|&i| mesh.owners(i)).collect();
     let (owner_start, owner_ids) = CellMesh::pack_owners(&owners);
-    CellMesh {
+    let canonical = CellMesh {
         dim: 2,
         points: order.iter().map(|&i| mesh.points[i as usize]).collect(),
         cells,
@@ -79,5 +84,243 @@ pub(crate) fn canonical_planar(mesh: CellMesh) -> CellMesh {
         kind,
         owner_start,
         owner_ids,
+    };
+    (canonical, order, cell_order)
+}
+
+/// The key [`canonical_planar`] orders points by.
+pub(crate) fn point_key(p: &[f64; 3]) -> (u64, u64) {
+    (total_order_key(p[0]), total_order_key(p[1]))
+}
+
+/// The order [`canonical_planar`] gives cells, from the coordinates of their (rotated)
+/// vertices instead of their numbers: it holds
+/// for a mesh before and after an edit alike, so new cells can be placed among old ones.
+pub(crate) fn cell_coordinate_key(points: &[[f64; 3]], v: &[u32]) -> [(u64, u64); 3] {
+    [0, 1, 2].map(|k| point_key(&points[v[k] as usize]))
+}
+
+/// How positions in an ordered list change when some entries are deleted and others inserted,
+/// the order of the rest kept (the canonical numbering after an edit: lexicographic ranks of
+/// kept points and cells shift monotonically). Positions below `lo` stay, positions at or
+/// above `hi` move by `delta`, positions in between are looked up.
+#[derive(Debug, Clone)]
+pub(crate) struct Renumbering {
+    lo: u32,
+    hi: u32,
+    table: Vec<u32>,
+    delta: i64,
+    /// The new position of each inserted entry, in insertion order (ascending).
+    pub(crate) inserted_at: Vec<u32>,
+    /// The old position each inserted entry goes before.
+    before: Vec<u32>,
+    old_len: usize,
+    new_len: usize,
+}
+
+impl Renumbering {
+    /// The renumbering of a list of `old_len` entries losing `removed` (ascending old
+    /// positions) and gaining entries placed before old positions `before` (one per inserted
+    /// entry, non-decreasing; equal values keep the inserted entries' order).
+    pub(crate) fn new(old_len: usize, removed: &[u32], before: &[u32]) -> Self {
+        let first = removed
+            .first()
+            .copied()
+            .into_iter()
+            .chain(before.first().copied());
+        let last = removed
+            .last()
+            .map(|&r| r + 1)
+            .into_iter()
+            .chain(before.last().copied());
+        let lo = first.min().unwrap_or(old_len as u32);
+        let hi = last.max().unwrap_or(old_len as u32).max(lo);
+        let delta = before.len() as i64 - removed.len() as i64;
+        let mut table = Vec::with_capacity((hi - lo) as usize);
+        let mut inserted_at = Vec::with_capacity(before.len());
+        let (mut r, mut b) = (0, 0);
+        let mut next = lo;
+        for i in lo..=hi {
+            while b < before.len() && before[b] <= i {
+                inserted_at.push(next);
+                next += 1;
+                b += 1;
+            }
+            if i == hi {
+                break;
+            }
+            if r < removed.len() && removed[r] == i {
+                table.push(crate::mesh::NONE);
+                r += 1;
+            } else {
+                table.push(next);
+                next += 1;
+            }
+        }
+        Renumbering {
+            lo,
+            hi,
+            table,
+            delta,
+            inserted_at,
+            before: before.to_vec(),
+            old_len,
+            new_len: (old_len as i64 + delta) as usize,
+        }
+    }
+
+    /// The old positions whose entries may move (below them nothing does; past them, when
+    /// the counts are equal, nothing does either).
+    pub(crate) fn old_changed(&self) -> std::ops::Range<usize> {
+        let end = if self.delta == 0 {
+            self.hi as usize
+        } else {
+            self.old_len
+        };
+        self.lo as usize..end
+    }
+
+    /// The new position of old position `i` ([`NONE`](crate::mesh::NONE) for a deleted entry
+    /// and for `NONE` itself).
+    #[inline]
+    pub(crate) fn apply(&self, i: u32) -> u32 {
+        if i < self.lo {
+            i
+        } else if i < self.hi {
+            self.table[(i - self.lo) as usize]
+        } else if i == crate::mesh::NONE {
+            i
+        } else {
+            (i as i64 + self.delta) as u32
+        }
+    }
+
+    /// Applies the renumbering to every entry of `ids` (a fast pass: most entries stay).
+    pub(crate) fn apply_all(&self, ids: &mut [u32]) {
+        let (lo, hi) = (self.lo, self.hi);
+        if self.delta == 0 {
+            let w = hi - lo;
+            for x in ids {
+                let o = x.wrapping_sub(lo);
+                if o < w {
+                    *x = self.table[o as usize];
+                }
+            }
+        } else {
+            for x in ids {
+                *x = self.apply(*x);
+            }
+        }
+    }
+
+    /// The first new position whose entry may differ from the old entry at that position.
+    pub(crate) fn first_changed(&self) -> usize {
+        self.lo as usize
+    }
+
+    /// One past the last new position whose entry may differ from the old one at it.
+    pub(crate) fn end_changed(&self) -> usize {
+        if self.delta == 0 {
+            self.hi as usize
+        } else {
+            self.new_len
+        }
+    }
+
+    /// The list after the edit: `list` without the deleted entries, with `inserted` (in
+    /// order) at their places.
+    pub(crate) fn splice<T>(&self, list: &mut Vec<T>, inserted: Vec<T>) {
+        let (lo, hi) = (self.lo as usize, self.hi as usize);
+        let window: Vec<T> = list.drain(lo..hi).collect();
+        let mut out = Vec::with_capacity(window.len() + inserted.len());
+        let mut inserted = inserted.into_iter().zip(&self.before).peekable();
+        for (i, item) in window.into_iter().enumerate() {
+            let old = self.lo + i as u32;
+            while let Some((x, _)) = inserted.next_if(|&(_, &b)| b <= old) {
+                out.push(x);
+            }
+            if self.table[i] != crate::mesh::NONE {
+                out.push(item);
+            }
+        }
+        out.extend(inserted.map(|(x, _)| x));
+        list.splice(lo..lo, out);
+    }
+}
+
+/// The first position in `0..len` whose entry is not less than the probe, by `less(i)`
+/// ("entry `i` is less than the probe"), looking only at entries with `live(i)`: the others
+/// are being deleted and need not be in order.
+pub(crate) fn insertion_point(
+    len: usize,
+    live: impl Fn(usize) -> bool,
+    less: impl Fn(usize) -> bool,
+) -> usize {
+    let (mut lo, mut hi) = (0, len);
+    while lo < hi {
+        let mid = lo + (hi - lo) / 2;
+        // The nearest live entry at or after mid; if there is none up to hi, the nearest
+        // before mid (then everything from it to hi is dead).
+        if let Some(p) = (mid..hi).find(|&i| live(i)) {
+            if less(p) {
+                lo = p + 1;
+            } else {
+                hi = p;
+            }
+        } else {
+            match (lo..mid).rev().find(|&i| live(i)) {
+                Some(p) if !less(p) => hi = p,
+                _ => return hi,
+            }
+        }
+    }
+    lo
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::NONE;
+
+    #[test]
+    fn renumbering_matches_a_merge() {
+        // Old list 0..10 (values = positions); delete 2, 3, 7; insert two before 3 and one at
+        // the end.
+        let r = Renumbering::new(10, &[2, 3, 7], &[3, 3, 10]);
+        let mapped: Vec<u32> = (0..10).map(|i| r.apply(i)).collect();
+        assert_eq!(mapped, vec![0, 1, NONE, NONE, 4, 5, 6, NONE, 7, 8]);
+        assert_eq!(r.inserted_at, vec![2, 3, 9]);
+        let mut list: Vec<i32> = (0..10).collect();
+        r.splice(&mut list, vec![-1, -2, -3]);
+        assert_eq!(list, vec![0, 1, -1, -2, 4, 5, 6, 8, 9, -3]);
+        let mut ids = vec![0, 4, 9, NONE, 8];
+        r.apply_all(&mut ids);
+        assert_eq!(ids, vec![0, 4, 8, NONE, 7]);
+        // Equal counts: positions after the window stay.
+        let r = Renumbering::new(10, &[4], &[2]);
+        assert_eq!(
+            (0..10).map(|i| r.apply(i)).collect::<Vec<_>>(),
+            vec![0, 1, 3, 4, NONE, 5, 6, 7, 8, 9]
+        );
+        assert_eq!(r.end_changed(), 5);
+        assert_eq!(r.old_changed(), 2..5);
+        let r = Renumbering::new(5, &[], &[]);
+        assert_eq!(
+            (0..5).map(|i| r.apply(i)).collect::<Vec<_>>(),
+            vec![0, 1, 2, 3, 4]
+        );
+        assert!(r.old_changed().is_empty());
+    }
+
+    #[test]
+    fn insertion_point_skips_dead_entries() {
+        let v = [1, 3, 99, 5, 0, 7];
+        let live = |i: usize| v[i] != 99 && v[i] != 0;
+        for probe in 0..9 {
+            let at = insertion_point(v.len(), live, |i| v[i] < probe);
+            for i in (0..v.len()).filter(|&i| live(i)) {
+                assert_eq!(v[i] < probe, i < at, "probe {probe}: {at}");
+            }
+        }
     }
 }

@@ -231,7 +231,7 @@ pub(crate) fn assemble(
 /// far apart; ties are broken lexicographically.
 const ORDER_DIRECTION: [f64; 3] = [1.0, 0.618_033_988_749_895, 0.381_966_011_250_105];
 
-fn lex(a: &[f64; 3], b: &[f64; 3]) -> std::cmp::Ordering {
+pub(crate) fn lex(a: &[f64; 3], b: &[f64; 3]) -> std::cmp::Ordering {
     let along = |p: &[f64; 3]| (0..3).map(|k| p[k] * ORDER_DIRECTION[k]).sum::<f64>();
     along(a)
         .total_cmp(&along(b))
@@ -240,8 +240,42 @@ fn lex(a: &[f64; 3], b: &[f64; 3]) -> std::cmp::Ordering {
         .then(a[2].total_cmp(&b[2]))
 }
 
-/// Orders regions by adjacency set, then by centroid (see [`ORDER_DIRECTION`]), and numbers
-/// them.
+/// The order of regions: by adjacency set, then by centroid (see [`ORDER_DIRECTION`]).
+pub(crate) fn region_order(
+    a: (&[ObstacleId], &[f64; 3]),
+    b: (&[ObstacleId], &[f64; 3]),
+) -> std::cmp::Ordering {
+    a.0.cmp(b.0).then(lex(a.1, b.1))
+}
+
+/// The order of portals: by region pair, then by centroid.
+pub(crate) fn portal_order(a: &Portal, b: &Portal) -> std::cmp::Ordering {
+    a.regions
+        .cmp(&b.regions)
+        .then(lex(&a.centroid, &b.centroid))
+}
+
+/// Measure and measure-weighted centroid of a set of cells (summed in the given order).
+pub(crate) fn measure_and_centroid(mesh: &CellMesh, cells: &[u32]) -> (f64, [f64; 3]) {
+    let mut measure = 0.0;
+    let mut weighted = [0.0; 3];
+    for &c in cells {
+        let m = mesh.measure(c);
+        let g = mesh.centroid(c);
+        measure += m;
+        for k in 0..3 {
+            weighted[k] += m * g[k];
+        }
+    }
+    let centroid = if measure > 0.0 {
+        weighted.map(|x| x / measure)
+    } else {
+        mesh.centroid(cells[0])
+    };
+    (measure, centroid)
+}
+
+/// Orders regions by [`region_order`] and numbers them.
 fn order_regions(
     mesh: &CellMesh,
     table: &SetTable,
@@ -255,21 +289,7 @@ fn order_regions(
     let mut summaries: Vec<Summary> = raw
         .into_iter()
         .map(|r| {
-            let mut measure = 0.0;
-            let mut weighted = [0.0; 3];
-            for &c in &r.cells {
-                let m = mesh.measure(c);
-                let g = mesh.centroid(c);
-                measure += m;
-                for k in 0..3 {
-                    weighted[k] += m * g[k];
-                }
-            }
-            let centroid = if measure > 0.0 {
-                weighted.map(|x| x / measure)
-            } else {
-                mesh.centroid(r.cells[0])
-            };
+            let (measure, centroid) = measure_and_centroid(mesh, &r.cells);
             Summary {
                 raw: r,
                 measure,
@@ -278,9 +298,10 @@ fn order_regions(
         })
         .collect();
     summaries.sort_by(|a, b| {
-        table.sets[a.raw.set as usize]
-            .cmp(&table.sets[b.raw.set as usize])
-            .then(lex(&a.centroid, &b.centroid))
+        region_order(
+            (&table.sets[a.raw.set as usize], &a.centroid),
+            (&table.sets[b.raw.set as usize], &b.centroid),
+        )
     });
     let mut region_of = vec![NONE; mesh.cells.len()];
     let mut regions = Vec::with_capacity(summaries.len());
@@ -323,6 +344,29 @@ fn mark_holes(regions: &mut [Region]) {
     }
 }
 
+/// [`mark_holes`] for the regions adjacent to `obstacle` alone, which are contiguous in label
+/// order (for an update that changed some of them).
+pub(crate) fn mark_holes_of(regions: &mut [Region], obstacle: ObstacleId) {
+    let set = [obstacle];
+    let range = set_range(regions, &set);
+    let mut k = 0;
+    for r in &mut regions[range] {
+        r.hole = if r.portals.is_empty() {
+            k += 1;
+            Some(k)
+        } else {
+            None
+        };
+    }
+}
+
+/// The positions of the regions whose adjacency set is `set` (contiguous in label order).
+pub(crate) fn set_range(regions: &[Region], set: &[ObstacleId]) -> std::ops::Range<usize> {
+    let lo = regions.partition_point(|r| r.label.obstacles.as_slice() < set);
+    let hi = lo + regions[lo..].partition_point(|r| r.label.obstacles.as_slice() == set);
+    lo..hi
+}
+
 /// Portals: faces between cells of different regions, grouped by region pair and split into
 /// connected components (faces sharing a vertex in 2D, an edge in 3D).
 fn find_portals(mesh: &CellMesh, region_of: &[u32]) -> (Vec<Portal>, Vec<[u32; 4]>) {
@@ -352,49 +396,10 @@ fn find_portals(mesh: &CellMesh, region_of: &[u32]) -> (Vec<Portal>, Vec<[u32; 4
         let (a, b) = group[0].0;
         let faces: Vec<(u32, u8)> = group.iter().map(|x| x.1).collect();
         for component in face_components(mesh, &faces) {
-            let mut width: f64 = 0.0;
-            let mut weight = 0.0;
-            let mut weighted = [0.0; 3];
-            for &(c, k) in &component {
-                let (f, n) = mesh.face_array(c, k as usize);
-                let pts: Vec<[f64; 3]> = f[..n].iter().map(|&v| mesh.points[v as usize]).collect();
-                for i in 0..pts.len() {
-                    for j in i + 1..pts.len() {
-                        width = width.max(distance(&pts[i], &pts[j]));
-                    }
-                }
-                let m = face_measure(&pts);
-                let g = mean(&pts);
-                weight += m;
-                for d in 0..3 {
-                    weighted[d] += m * g[d];
-                }
-            }
-            let centroid = if weight > 0.0 {
-                weighted.map(|x| x / weight)
-            } else {
-                let (c, k) = component[0];
-                let f = mesh.face(c, k as usize);
-                mean(
-                    &f.iter()
-                        .map(|&v| mesh.points[v as usize])
-                        .collect::<Vec<_>>(),
-                )
-            };
-            portals.push(Portal {
-                id: PortalId(0),
-                regions: [RegionId(a), RegionId(b)],
-                faces: component,
-                width,
-                centroid,
-            });
+            portals.push(make_portal(mesh, [a, b], component));
         }
     }
-    portals.sort_by(|p, q| {
-        p.regions
-            .cmp(&q.regions)
-            .then(lex(&p.centroid, &q.centroid))
-    });
+    portals.sort_by(portal_order);
     let mut face_portal = vec![[NONE; 4]; mesh.cells.len()];
     for (i, p) in portals.iter_mut().enumerate() {
         p.id = PortalId(i as u32);
@@ -406,6 +411,47 @@ fn find_portals(mesh: &CellMesh, region_of: &[u32]) -> (Vec<Portal>, Vec<[u32; 4
         }
     }
     (portals, face_portal)
+}
+
+/// The portal between regions `regions` (smaller first) made of `faces` (cells on the first
+/// region's side), with its width and centroid (its id is set by the caller).
+pub(crate) fn make_portal(mesh: &CellMesh, regions: [u32; 2], faces: Vec<(u32, u8)>) -> Portal {
+    let mut width: f64 = 0.0;
+    let mut weight = 0.0;
+    let mut weighted = [0.0; 3];
+    for &(c, k) in &faces {
+        let (f, n) = mesh.face_array(c, k as usize);
+        let pts: Vec<[f64; 3]> = f[..n].iter().map(|&v| mesh.points[v as usize]).collect();
+        for i in 0..pts.len() {
+            for j in i + 1..pts.len() {
+                width = width.max(distance(&pts[i], &pts[j]));
+            }
+        }
+        let m = face_measure(&pts);
+        let g = mean(&pts);
+        weight += m;
+        for d in 0..3 {
+            weighted[d] += m * g[d];
+        }
+    }
+    let centroid = if weight > 0.0 {
+        weighted.map(|x| x / weight)
+    } else {
+        let (c, k) = faces[0];
+        let f = mesh.face(c, k as usize);
+        mean(
+            &f.iter()
+                .map(|&v| mesh.points[v as usize])
+                .collect::<Vec<_>>(),
+        )
+    };
+    Portal {
+        id: PortalId(0),
+        regions: regions.map(RegionId),
+        faces,
+        width,
+        centroid,
+    }
 }
 
 /// Connected components of a set of faces: two faces are connected when they share a vertex

@@ -308,6 +308,116 @@ impl ObstacleGraph {
     }
 }
 
+/// The adjacency sets of a cover's regions, counted, so that `G_A`'s maximal simplices can be
+/// kept up to date as regions come and go: only the subsets of a set that appears or
+/// disappears can change whether they are maximal.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Nerve {
+    /// Sets of at least two obstacles, with the number of regions having each.
+    count: std::collections::HashMap<Vec<ObstacleId>, u32>,
+    /// The present sets containing each obstacle.
+    by_member: std::collections::HashMap<ObstacleId, Vec<Vec<ObstacleId>>>,
+    /// Sets that appeared or disappeared since the last [`Nerve::update`].
+    flipped: Vec<Vec<ObstacleId>>,
+}
+
+/// Sets larger than this are not expanded into their subsets; the simplices are recomputed.
+const MAX_EXPANDED: usize = 12;
+
+impl Nerve {
+    /// The counts of `sets` (one per region).
+    pub(crate) fn new<'a>(sets: impl IntoIterator<Item = &'a [ObstacleId]>) -> Self {
+        let mut nerve = Nerve::default();
+        for s in sets {
+            nerve.add(s);
+        }
+        nerve.flipped.clear();
+        nerve
+    }
+
+    /// A region with adjacency set `set` appeared.
+    pub(crate) fn add(&mut self, set: &[ObstacleId]) {
+        if set.len() < 2 {
+            return;
+        }
+        let n = self.count.entry(set.to_vec()).or_insert(0);
+        *n += 1;
+        if *n == 1 {
+            for &x in set {
+                self.by_member.entry(x).or_default().push(set.to_vec());
+            }
+            self.flipped.push(set.to_vec());
+        }
+    }
+
+    /// A region with adjacency set `set` disappeared.
+    pub(crate) fn remove(&mut self, set: &[ObstacleId]) {
+        let Some(n) = self.count.get_mut(set) else {
+            return;
+        };
+        *n -= 1;
+        if *n == 0 {
+            self.count.remove(set);
+            for &x in set {
+                if let Some(list) = self.by_member.get_mut(&x)
+                    && let Some(i) = list.iter().position(|t| t.as_slice() == set)
+                {
+                    list.swap_remove(i);
+                }
+            }
+            self.flipped.push(set.to_vec());
+        }
+    }
+
+    /// Whether `set` is present and no present set strictly contains it.
+    fn is_maximal(&self, set: &[ObstacleId]) -> bool {
+        if !self.count.contains_key(set) {
+            return false;
+        }
+        let fewest = set
+            .iter()
+            .filter_map(|x| self.by_member.get(x))
+            .min_by_key(|l| l.len());
+        !fewest.is_some_and(|list| {
+            list.iter()
+                .any(|t| t.len() > set.len() && set.iter().all(|x| t.binary_search(x).is_ok()))
+        })
+    }
+
+    /// Brings `graph`'s simplices (the maximal present sets, sorted) up to date with the adds
+    /// and removes since the last call.
+    pub(crate) fn update(&mut self, graph: &mut ObstacleGraph) {
+        let flipped = std::mem::take(&mut self.flipped);
+        if flipped.iter().any(|s| s.len() > MAX_EXPANDED) {
+            let mut all: Vec<Vec<ObstacleId>> = self
+                .count
+                .keys()
+                .filter(|s| self.is_maximal(s))
+                .cloned()
+                .collect();
+            all.sort();
+            graph.simplices = all;
+            return;
+        }
+        let mut candidates: BTreeSet<Vec<ObstacleId>> = BTreeSet::new();
+        for s in &flipped {
+            for k in 2..=s.len() {
+                subsets(s, k, &mut Vec::new(), 0, &mut candidates);
+            }
+        }
+        for t in candidates {
+            let maximal = self.is_maximal(&t);
+            match graph.simplices.binary_search(&t) {
+                Ok(i) if !maximal => {
+                    graph.simplices.remove(i);
+                }
+                Err(i) if maximal => graph.simplices.insert(i, t),
+                _ => {}
+            }
+        }
+    }
+}
+
 fn subsets(
     s: &[ObstacleId],
     k: usize,

@@ -27,8 +27,11 @@ use smallvec::SmallVec;
 use finer_triangulate::{DynamicCdt2, NO_NEIGHBOR};
 
 use crate::build2::{free_area, planar_obstacle_infos};
-use crate::cover::{JointCover, Stats, assemble};
+use crate::cover::{JointCover, PhaseClock, Stats, assemble};
+use crate::graph::{Nerve, ObstacleGraph};
 use crate::mesh::{CellKind, CellMesh, NONE};
+use crate::numbering::{Numbering, TriangulationEdit, cells_around};
+use crate::reassemble::{Change, reassemble};
 use crate::sample2::{Interior, key, sample};
 use crate::scene::{Geometry, ObstacleId, Planar, PolygonEdit, Scene, WallsMode, apply_edit};
 use crate::{CoverError, DecomposeOptions, default_resolution};
@@ -69,6 +72,8 @@ pub struct UpdateStats {
     pub seconds_local: f64,
     /// Seconds spent assembling regions, labels and portals.
     pub seconds_assemble: f64,
+    /// Seconds spent in each step, in order.
+    pub phases: Vec<(&'static str, f64)>,
 }
 
 /// A 2D joint cover that follows obstacle edits (see the module documentation).
@@ -79,6 +84,10 @@ pub struct IncrementalCover2 {
     plane: Planar,
     tracked: Tracked,
     cover: JointCover,
+    /// Triangulation vertices and slots against the cover's point and cell numbers.
+    numbering: Numbering,
+    /// The regions' adjacency sets, for `G_A`.
+    nerve: Nerve,
     last: UpdateStats,
 }
 
@@ -140,7 +149,8 @@ impl IncrementalCover2 {
         let all: Vec<u32> = tracked.cdt.triangles().collect();
         tracked.classify(&all);
         let local = started.elapsed().as_secs_f64();
-        let cover = tracked.cover(plane, h, started)?;
+        let (cover, numbering) = tracked.cover(plane, h, started)?;
+        let nerve = Nerve::new(cover.regions.iter().map(|r| r.label.obstacles.as_slice()));
         let last = UpdateStats {
             resampled_everything: true,
             points_inserted: samples.points.len(),
@@ -155,6 +165,8 @@ impl IncrementalCover2 {
             plane: plane.clone(),
             tracked,
             cover,
+            numbering,
+            nerve,
             last,
         })
     }
@@ -324,10 +336,19 @@ impl IncrementalCover2 {
             })
             .collect();
 
-        // Renumber what is kept (ids are shifted by adding or removing an obstacle).
-        if !matches!(edit, PolygonEdit::Move { .. }) {
-            for list in &mut self.tracked.owners {
+        // Renumber what is kept (ids are shifted by adding or removing an obstacle). Vertices
+        // that lose the removed obstacle change owners; triangles inside it become free
+        // without the triangulation noticing, so they count as changed.
+        let mut owner_changed: Vec<u32> = Vec::new();
+        let mut kind_changed: Vec<u32> = Vec::new();
+        let renumbered = !matches!(edit, PolygonEdit::Move { .. });
+        if renumbered {
+            for (v, list) in self.tracked.owners.iter_mut().enumerate() {
+                let before = list.len();
                 list.retain(|o| edit.renumber(*o, n_old).is_some());
+                if list.len() != before {
+                    owner_changed.push(v as u32);
+                }
                 for o in list.iter_mut() {
                     *o = edit.renumber(*o, n_old).unwrap_or(*o);
                 }
@@ -338,13 +359,18 @@ impl IncrementalCover2 {
                     *o = edit.renumber(*o, n_old).unwrap_or(*o);
                 }
             }
-            for k in &mut self.tracked.kind {
+            for (t, k) in self.tracked.kind.iter_mut().enumerate() {
                 if let CellKind::Obstacle(o) = *k {
-                    *k = edit
-                        .renumber(o, n_old)
-                        .map_or(CellKind::Free, CellKind::Obstacle);
+                    *k = match edit.renumber(o, n_old) {
+                        Some(o) => CellKind::Obstacle(o),
+                        None => {
+                            kind_changed.push(t as u32);
+                            CellKind::Free
+                        }
+                    };
                 }
             }
+            renumber_cover(&mut self.cover, &edit, n_old);
         }
 
         // 3. Edit the triangulation: drop old pieces and samples the rebuild would not have,
@@ -362,6 +388,8 @@ impl IncrementalCover2 {
             }
         }
         let mut removed = 0;
+        let mut removed_vertices: Vec<u32> = Vec::new();
+        let mut inserted_vertices: Vec<u32> = Vec::new();
         for v in old_vertices {
             let k = point_key(&self.tracked.cdt, v);
             if new_points.contains_key(&k) {
@@ -374,6 +402,7 @@ impl IncrementalCover2 {
             })?;
             self.tracked.at.remove(&k);
             self.tracked.owners[v as usize].clear();
+            removed_vertices.push(v);
             removed += 1;
         }
         let mut inserted = 0;
@@ -391,10 +420,14 @@ impl IncrementalCover2 {
                     if self.tracked.owners.len() <= v as usize {
                         self.tracked.owners.resize(v as usize + 1, SmallVec::new());
                     }
+                    inserted_vertices.push(v);
                     inserted += 1;
                     v
                 }
             };
+            if self.tracked.owners[v as usize] != local.owners[i] {
+                owner_changed.push(v);
+            }
             self.tracked.owners[v as usize] = local.owners[i].clone();
             vertex_of_local[i] = v;
         }
@@ -413,14 +446,89 @@ impl IncrementalCover2 {
             }
             self.tracked.pieces.insert((a, b), s.owners.clone());
         }
-        let changed = self.tracked.cdt.take_changes();
+        let mut changed = self.tracked.cdt.take_changes();
+        if !kind_changed.is_empty() {
+            changed.extend(kind_changed);
+            changed.sort_unstable();
+            changed.dedup();
+        }
         self.tracked
             .kind
             .resize(self.tracked.cdt.slot_count(), CellKind::Free);
         self.plane = plane;
         self.tracked.classify(&changed);
         let local_seconds = started.elapsed().as_secs_f64();
-        self.cover = self.tracked.cover(&self.plane, self.h, started)?;
+        let mut clock = PhaseClock::start();
+
+        // 4. The cover's mesh, in canonical numbering, then its regions, portals and
+        //    complexes, patched where the mesh changed.
+        owner_changed.sort_unstable();
+        owner_changed.dedup();
+        owner_changed.retain(|&v| {
+            self.tracked.cdt.is_vertex(v) && inserted_vertices.binary_search(&v).is_err()
+        });
+        inserted_vertices.sort_unstable();
+        let delta = self.numbering.update(
+            &mut self.cover,
+            &TriangulationEdit {
+                cdt: &self.tracked.cdt,
+                owners: &self.tracked.owners,
+                kind: &self.tracked.kind,
+                changed: &changed,
+                removed_vertices: &removed_vertices,
+                inserted_vertices: &inserted_vertices,
+                owner_changed: &owner_changed,
+            },
+        );
+        clock.lap("mesh numbering");
+        let mut set_changed_cells = Vec::new();
+        for &v in &owner_changed {
+            let Some(slot) = self.tracked.slot_at(v) else {
+                continue;
+            };
+            let (c, p) = (
+                self.numbering.cell_of_slot[slot as usize],
+                self.numbering.point_of_vertex[v as usize],
+            );
+            if c != NONE && p != NONE {
+                set_changed_cells.extend(cells_around(&self.cover.mesh, c, p));
+            }
+        }
+        set_changed_cells.sort_unstable();
+        set_changed_cells.dedup();
+        reassemble(
+            &mut self.cover,
+            &mut self.nerve,
+            &Change {
+                cells: &delta.cells,
+                removed_regions: &delta.removed_regions,
+                set_changed_cells: &set_changed_cells,
+            },
+            !renumbered,
+        );
+        clock.lap("regions and portals");
+        if renumbered {
+            self.cover.obstacles = planar_obstacle_infos(&self.plane);
+            self.nerve = Nerve::new(
+                self.cover
+                    .regions
+                    .iter()
+                    .map(|r| r.label.obstacles.as_slice()),
+            );
+            self.cover.obstacle_graph = ObstacleGraph::from_sets(
+                self.cover.obstacles.iter().map(|o| o.id).collect(),
+                self.cover.regions.iter().map(|r| r.label.obstacles.clone()),
+            );
+        }
+        self.cover.free_measure = free_area(&self.plane);
+        self.cover.stats = Stats {
+            seconds: started.elapsed().as_secs_f64(),
+            points: self.cover.mesh.points.len(),
+            simplices: self.cover.mesh.cells.len(),
+            refinement_rounds: 0,
+            phases: clock.phases.clone(),
+        };
+        clock.lap("scene figures");
         self.last = UpdateStats {
             affected: affected_new.into_iter().collect(),
             resampled_everything: everything,
@@ -429,12 +537,49 @@ impl IncrementalCover2 {
             triangles_changed: changed.len(),
             seconds_local: local_seconds,
             seconds_assemble: started.elapsed().as_secs_f64() - local_seconds,
+            phases: clock.phases,
         };
         Ok(())
     }
 }
 
+/// Renumbers the obstacle ids in a cover after adding or removing an obstacle (the removed
+/// obstacle's id stays where it is: everything holding it is rebuilt).
+fn renumber_cover(cover: &mut JointCover, edit: &PolygonEdit, n_old: usize) {
+    let map = |o: ObstacleId| edit.renumber(o, n_old).unwrap_or(o);
+    for o in &mut cover.mesh.owner_ids {
+        *o = map(*o);
+    }
+    for k in &mut cover.mesh.kind {
+        if let CellKind::Obstacle(o) = *k {
+            *k = CellKind::Obstacle(map(o));
+        }
+    }
+    for r in &mut cover.regions {
+        for o in &mut r.label.obstacles {
+            *o = map(*o);
+        }
+    }
+}
+
 impl Tracked {
+    /// A live triangle slot with vertex `v`.
+    fn slot_at(&self, v: u32) -> Option<u32> {
+        let from = self
+            .pieces
+            .range((v, 0)..=(v, u32::MAX))
+            .next()
+            .map(|(&k, _)| k);
+        if let Some((a, b)) = from
+            && let Some((t, _)) = self.cdt.edge(a, b).or_else(|| self.cdt.edge(b, a))
+        {
+            return Some(t);
+        }
+        self.cdt
+            .triangles()
+            .find(|&t| self.cdt.triangle(t).is_some_and(|tv| tv.contains(&v)))
+    }
+
     /// Classifies the live triangles among `changed` as free or inside an obstacle. Changed
     /// triangles joined by unconstrained edges form groups inside one face of the constraint
     /// arrangement: a group is inside the obstacle on whose interior side one of its
@@ -502,14 +647,14 @@ impl Tracked {
         None
     }
 
-    /// The cover of the current triangulation: live triangles and vertices numbered in
-    /// ascending order, then regions, labels and portals as in a rebuild.
+    /// The cover of the current triangulation, numbered canonically, with regions, labels and
+    /// portals as in a rebuild; and the numbering.
     fn cover(
         &self,
         plane: &Planar,
         h: f64,
         started: std::time::Instant,
-    ) -> Result<JointCover, CoverError> {
+    ) -> Result<(JointCover, Numbering), CoverError> {
         let n_slots = self.cdt.slot_count();
         let mut cell_of_slot = vec![NONE; n_slots];
         let mut slots = Vec::new();
@@ -518,11 +663,13 @@ impl Tracked {
             slots.push(t);
         }
         let mut point_of_vertex = vec![NONE; self.cdt.point_count()];
+        let mut vertices = Vec::new();
         let mut points = Vec::new();
         let mut owners: Vec<&[ObstacleId]> = Vec::new();
         for v in 0..self.cdt.point_count() as u32 {
             if self.cdt.is_vertex(v) {
                 point_of_vertex[v as usize] = points.len() as u32;
+                vertices.push(v);
                 let p = self.cdt.point(v);
                 points.push([p[0], p[1], 0.0]);
                 owners.push(
@@ -553,15 +700,16 @@ impl Tracked {
             kind.push(self.kind[t as usize]);
         }
         let (owner_start, owner_ids) = CellMesh::pack_owners(&owners);
-        let mesh = crate::canonical::canonical_planar(CellMesh {
-            dim: 2,
-            points,
-            cells,
-            neighbors,
-            kind,
-            owner_start,
-            owner_ids,
-        });
+        let (mesh, point_order, cell_order) =
+            crate::canonical::canonical_planar_with_orders(CellMesh {
+                dim: 2,
+                points,
+                cells,
+                neighbors,
+                kind,
+                owner_start,
+                owner_ids,
+            });
         let stats = Stats {
             seconds: 0.0,
             points: mesh.points.len(),
@@ -582,7 +730,13 @@ impl Tracked {
             stats,
         );
         cover.stats.seconds = started.elapsed().as_secs_f64();
-        Ok(cover)
+        let numbering = Numbering::from_parts(
+            self.cdt.point_count(),
+            n_slots,
+            point_order.iter().map(|&i| vertices[i as usize]).collect(),
+            cell_order.iter().map(|&c| slots[c as usize]).collect(),
+        );
+        Ok((cover, numbering))
     }
 }
 

@@ -30,6 +30,8 @@ mod graph;
 mod incremental;
 pub mod label;
 pub mod mesh;
+mod numbering;
+mod reassemble;
 mod regions;
 mod report;
 mod sample2;

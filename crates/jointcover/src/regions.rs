@@ -19,6 +19,102 @@ use std::collections::{BTreeMap, VecDeque};
 use crate::mesh::{CellMesh, NONE};
 use crate::scene::ObstacleId;
 
+/// What the region flood fill needs of a set of cells: their count, vertices, neighbours across
+/// faces ([`NONE`] beyond) and centroids. The whole [`CellMesh`] is one; [`SubMesh`], some of
+/// its cells renumbered in order, is another (the incremental update re-floods only those).
+pub(crate) trait Cells {
+    /// 2 or 3.
+    fn dim(&self) -> usize;
+    /// Number of cells.
+    fn count(&self) -> usize;
+    /// Vertices of cell `c` (3 or 4).
+    fn corners(&self, c: u32) -> &[u32];
+    /// Neighbours of cell `c` across its faces (3 or 4; [`NONE`] beyond).
+    fn adjacent(&self, c: u32) -> &[u32];
+    /// Centroid of cell `c`.
+    fn center(&self, c: u32) -> [f64; 3];
+}
+
+impl Cells for CellMesh {
+    #[inline]
+    fn dim(&self) -> usize {
+        self.dim
+    }
+    #[inline]
+    fn count(&self) -> usize {
+        self.cells.len()
+    }
+    #[inline]
+    fn corners(&self, c: u32) -> &[u32] {
+        self.vertices(c)
+    }
+    #[inline]
+    fn adjacent(&self, c: u32) -> &[u32] {
+        &self.neighbors[c as usize][..self.arity()]
+    }
+    #[inline]
+    fn center(&self, c: u32) -> [f64; 3] {
+        self.centroid(c)
+    }
+}
+
+/// Some cells of a mesh, numbered `0..` in the order of their mesh indices, with neighbours
+/// outside the subset cut off. Flooding it gives the regions of the whole mesh those cells
+/// form, cell for cell, when the subset is a union of whole components of free cells with one
+/// adjacency set: every tie-break of the flood compares cell indices, and the renumbering keeps
+/// their order.
+pub(crate) struct SubMesh<'a> {
+    mesh: &'a CellMesh,
+    /// The mesh index of each cell, ascending.
+    pub(crate) cells: Vec<u32>,
+    neighbors: Vec<[u32; 4]>,
+}
+
+impl<'a> SubMesh<'a> {
+    /// The subset `cells` (mesh indices, ascending, no repeats) of `mesh`.
+    pub(crate) fn new(mesh: &'a CellMesh, cells: Vec<u32>) -> Self {
+        let local = |c: u32| {
+            if c == NONE {
+                NONE
+            } else {
+                cells.binary_search(&c).map_or(NONE, |i| i as u32)
+            }
+        };
+        let neighbors = cells
+            .iter()
+            .map(|&c| mesh.neighbors[c as usize].map(local))
+            .collect();
+        SubMesh {
+            mesh,
+            cells,
+            neighbors,
+        }
+    }
+}
+
+impl Cells for SubMesh<'_> {
+    #[inline]
+    fn dim(&self) -> usize {
+        self.mesh.dim
+    }
+    #[inline]
+    fn count(&self) -> usize {
+        self.cells.len()
+    }
+    #[inline]
+    fn corners(&self, c: u32) -> &[u32] {
+        self.mesh.vertices(self.cells[c as usize])
+    }
+    #[inline]
+    fn adjacent(&self, c: u32) -> &[u32] {
+        &self.neighbors[c as usize][..self.mesh.arity()]
+    }
+    #[inline]
+    fn center(&self, c: u32) -> [f64; 3] {
+        self.mesh.centroid(self.cells[c as usize])
+    }
+}
+
 /// A connected set of free cells with one adjacency set, before ordering and labelling.
 #[derive(Debug, Clone)]
 pub(crate) struct RawRegion {
@@ -69,8 +165,8 @@ pub(crate) fn cell_sets(mesh: &CellMesh, table: &mut SetTable) -> Vec<u32> {
 /// Algorithm `algorithm:joint-cover`: connected components of free cells across shared faces,
 /// joining a neighbour only when its adjacency set is the same. Components are split until
 /// contractible (see the module documentation).
-pub(crate) fn flood_regions(mesh: &CellMesh, set_of: &[u32]) -> Vec<RawRegion> {
-    let n = mesh.cells.len();
+pub(crate) fn flood_regions(mesh: &impl Cells, set_of: &[u32]) -> Vec<RawRegion> {
+    let n = mesh.count();
     // label[c]: the part cell c currently belongs to (NONE: obstacle or not yet reached).
     let mut label = vec![NONE; n];
     let mut next_label = 0u32;
@@ -107,7 +203,7 @@ pub(crate) fn flood_regions(mesh: &CellMesh, set_of: &[u32]) -> Vec<RawRegion> {
 /// Breadth-first growth from `start` over cells accepted by `accept` that are not yet labelled
 /// `id`, labelling them `id`. Returns the cells, sorted.
 fn grow(
-    mesh: &CellMesh,
+    mesh: &impl Cells,
     start: u32,
     label: &mut [u32],
     id: u32,
@@ -119,7 +215,7 @@ fn grow(
     queue.push_back(start);
     while let Some(c) = queue.pop_front() {
         cells.push(c);
-        for &nb in &mesh.neighbors[c as usize][..mesh.arity()] {
+        for &nb in mesh.adjacent(c) {
             if nb != NONE && label[nb as usize] != id && accept(nb) {
                 label[nb as usize] = id;
                 queue.push_back(nb);
@@ -134,15 +230,15 @@ fn grow(
 /// faces plus inner edges (3D) minus inner vertices (3D; plus in 2D). A face, edge or vertex is
 /// inner when every cell around it is in the region, which is decided locally: each cell of the
 /// region holding it must have region cells across all its faces that contain it.
-pub(crate) fn euler_of(mesh: &CellMesh, label: &[u32], id: u32, cells: &[u32]) -> i64 {
-    let arity = mesh.arity();
+pub(crate) fn euler_of(mesh: &impl Cells, label: &[u32], id: u32, cells: &[u32]) -> i64 {
+    let arity = mesh.dim() + 1;
     let inside = |c: u32| c != NONE && label[c as usize] == id;
     let mut faces = 0i64;
     let mut vertex_closed: Vec<(u32, bool)> = Vec::with_capacity(cells.len() * arity);
     let mut edge_closed: Vec<((u32, u32), bool)> = Vec::new();
     for &c in cells {
-        let v = mesh.vertices(c);
-        let nb = &mesh.neighbors[c as usize][..arity];
+        let v = mesh.corners(c);
+        let nb = mesh.adjacent(c);
         for &x in nb {
             if inside(x) && x > c {
                 faces += 1;
@@ -153,7 +249,7 @@ pub(crate) fn euler_of(mesh: &CellMesh, label: &[u32], id: u32, cells: &[u32]) -
             let closed = (0..arity).filter(|&k| k != i).all(|k| inside(nb[k]));
             vertex_closed.push((v[i], closed));
         }
-        if mesh.dim == 3 {
+        if arity == 4 {
             for i in 0..4 {
                 for j in i + 1..4 {
                     let closed = (0..4).filter(|&k| k != i && k != j).all(|k| inside(nb[k]));
@@ -181,7 +277,7 @@ pub(crate) fn euler_of(mesh: &CellMesh, label: &[u32], id: u32, cells: &[u32]) -
         count
     }
     let inner_vertices = inner_count(vertex_closed);
-    if mesh.dim == 3 {
+    if arity == 4 {
         let inner_edges = inner_count(edge_closed);
         cells.len() as i64 - faces + inner_edges - inner_vertices
     } else {
@@ -198,7 +294,7 @@ pub(crate) fn euler_of(mesh: &CellMesh, label: &[u32], id: u32, cells: &[u32]) -
 /// (a few cells whose distance jumps across the threshold) are merged back into the neighbouring
 /// part when that keeps it contractible. Parts that are still not contractible are cut again.
 fn split_until_contractible(
-    mesh: &CellMesh,
+    mesh: &impl Cells,
     set: u32,
     cells: Vec<u32>,
     label: &mut [u32],
@@ -247,7 +343,7 @@ fn split_until_contractible(
 /// Merges each small piece (under 5% of the part it came from) into the neighbouring piece it
 /// shares most faces with, when the union stays contractible.
 fn merge_fragments(
-    mesh: &CellMesh,
+    mesh: &impl Cells,
     label: &mut [u32],
     pieces: &mut Vec<(u32, Vec<u32>)>,
     total: usize,
@@ -264,7 +360,7 @@ fn merge_fragments(
         // Count shared faces with every other piece.
         let mut shared: BTreeMap<u32, usize> = BTreeMap::new();
         for &c in &fragment {
-            for &nb in &mesh.neighbors[c as usize][..mesh.arity()] {
+            for &nb in mesh.adjacent(c) {
                 if nb != NONE && label[nb as usize] != fid {
                     *shared.entry(label[nb as usize]).or_insert(0) += 1;
                 }
@@ -300,7 +396,7 @@ fn merge_fragments(
 
 /// Breadth-first distances from the part's seed cell (the first along its longest extent);
 /// cells nearer than half the largest distance form the near half. Both halves sorted.
-fn bisect(mesh: &CellMesh, label: &[u32], id: u32, part: &[u32]) -> (Vec<u32>, Vec<u32>) {
+fn bisect(mesh: &impl Cells, label: &[u32], id: u32, part: &[u32]) -> (Vec<u32>, Vec<u32>) {
     let index = |c: u32| {
         if c != NONE && label[c as usize] == id {
             part.binary_search(&c).ok()
@@ -308,8 +404,8 @@ fn bisect(mesh: &CellMesh, label: &[u32], id: u32, part: &[u32]) -> (Vec<u32>, V
             None
         }
     };
-    let centroids: Vec<[f64; 3]> = part.iter().map(|&c| mesh.centroid(c)).collect();
-    let axis = longest_axis(mesh.dim, &centroids);
+    let centroids: Vec<[f64; 3]> = part.iter().map(|&c| mesh.center(c)).collect();
+    let axis = longest_axis(mesh.dim(), &centroids);
     let seed = (0..part.len())
         .min_by(|&i, &j| {
             centroids[i][axis]
@@ -324,7 +420,7 @@ fn bisect(mesh: &CellMesh, label: &[u32], id: u32, part: &[u32]) -> (Vec<u32>, V
     let mut max = 0;
     while let Some(i) = queue.pop_front() {
         let c = part[i];
-        for &nb in &mesh.neighbors[c as usize][..mesh.arity()] {
+        for &nb in mesh.adjacent(c) {
             if let Some(j) = index(nb)
                 && dist[j] == u32::MAX
             {

@@ -1,0 +1,329 @@
+//! Keeping a 2D cell mesh in the canonical numbering of [`crate::canonical`] while its
+//! triangulation is edited, without sorting it again.
+//!
+//! The canonical numbering orders points lexicographically by coordinates and cells by their
+//! (rotated) vertex numbers, which is the lexicographic order of their vertices' coordinates.
+//! An edit deletes some points and cells and inserts others; the kept ones keep their relative
+//! order, so their new numbers follow by a merge ([`Renumbering`]): numbers below the first
+//! change stay, numbers past the last change move by the difference in counts, and only the
+//! window in between is looked up. New points and cells are placed by binary search on
+//! coordinates, which order old and new entries alike.
+
+use finer_triangulate::{DynamicCdt2, NO_NEIGHBOR};
+use smallvec::SmallVec;
+
+use crate::canonical::{Renumbering, cell_coordinate_key, point_key};
+use crate::cover::JointCover;
+use crate::mesh::{CellKind, CellMesh, NONE};
+use crate::scene::ObstacleId;
+
+/// The correspondence between a [`DynamicCdt2`]'s vertex ids and triangle slots and the
+/// canonical numbers of the cover's points and cells.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Numbering {
+    /// Point number of each triangulation vertex ([`NONE`] for removed vertices).
+    pub(crate) point_of_vertex: Vec<u32>,
+    /// Triangulation vertex of each point.
+    pub(crate) vertex_of_point: Vec<u32>,
+    /// Cell number of each triangle slot ([`NONE`] for free slots and hull ghosts).
+    pub(crate) cell_of_slot: Vec<u32>,
+    /// Triangle slot of each cell.
+    pub(crate) slot_of_cell: Vec<u32>,
+}
+
+/// One edit of the triangulation, as [`Numbering::update`] needs it.
+pub(crate) struct TriangulationEdit<'a> {
+    /// The triangulation after the edit.
+    pub(crate) cdt: &'a DynamicCdt2,
+    /// Owners of each vertex after the edit.
+    pub(crate) owners: &'a [SmallVec<[ObstacleId; 2]>],
+    /// What fills each triangle slot after the edit.
+    pub(crate) kind: &'a [CellKind],
+    /// Slots created, destroyed or changed (sorted): their old cells go, their triangles (if
+    /// live) come as new cells.
+    pub(crate) changed: &'a [u32],
+    /// Vertices removed.
+    pub(crate) removed_vertices: &'a [u32],
+    /// Vertices inserted.
+    pub(crate) inserted_vertices: &'a [u32],
+    /// Kept vertices whose owner lists changed.
+    pub(crate) owner_changed: &'a [u32],
+}
+
+/// What [`Numbering::update`] did to the cells.
+pub(crate) struct MeshDelta {
+    /// Old cell numbers to new; its `inserted_at` are the new cells, ascending.
+    pub(crate) cells: Renumbering,
+    /// Old region ids of the free cells that went, sorted, without repeats.
+    pub(crate) removed_regions: Vec<u32>,
+}
+
+/// A new cell: its coordinate key, slot and rotation (index of its first vertex in the slot).
+struct NewCell {
+    key: [(u64, u64); 3],
+    slot: u32,
+    rotation: usize,
+}
+
+impl Numbering {
+    /// The numbering of a canonical mesh built from a triangulation: `vertex_of_point` and
+    /// `slot_of_cell` give the vertex and slot behind each point and cell.
+    pub(crate) fn from_parts(
+        vertex_count: usize,
+        slot_count: usize,
+        vertex_of_point: Vec<u32>,
+        slot_of_cell: Vec<u32>,
+    ) -> Self {
+        let mut point_of_vertex = vec![NONE; vertex_count];
+        for (i, &v) in vertex_of_point.iter().enumerate() {
+            point_of_vertex[v as usize] = i as u32;
+        }
+        let mut cell_of_slot = vec![NONE; slot_count];
+        for (c, &t) in slot_of_cell.iter().enumerate() {
+            cell_of_slot[t as usize] = c as u32;
+        }
+        Numbering {
+            point_of_vertex,
+            vertex_of_point,
+            cell_of_slot,
+            slot_of_cell,
+        }
+    }
+
+    /// Brings `cover`'s mesh (and the per-cell arrays `region_of` and `face_portal`, whose new
+    /// entries are [`NONE`]) up to date with an edit of the triangulation, in canonical
+    /// numbering: exactly the mesh [`crate::canonical::canonical_planar`] would give.
+    pub(crate) fn update(
+        &mut self,
+        cover: &mut JointCover,
+        e: &TriangulationEdit<'_>,
+    ) -> MeshDelta {
+        let mesh = &mut cover.mesh;
+        let old_points = mesh.points.len();
+
+        // Points that go and come.
+        let mut removed_points: Vec<u32> = e
+            .removed_vertices
+            .iter()
+            .map(|&v| self.point_of_vertex[v as usize])
+            .filter(|&p| p != NONE)
+            .collect();
+        removed_points.sort_unstable();
+        for &v in e.removed_vertices {
+            self.point_of_vertex[v as usize] = NONE;
+        }
+        let coordinates = |v: u32| {
+            let p = e.cdt.point(v);
+            [p[0], p[1], 0.0]
+        };
+        let mut inserted: Vec<((u64, u64), u32)> = e
+            .inserted_vertices
+            .iter()
+            .map(|&v| (point_key(&coordinates(v)), v))
+            .collect();
+        inserted.sort_unstable();
+        let before: Vec<u32> = inserted
+            .iter()
+            .map(|&(k, _)| mesh.points.partition_point(|p| point_key(p) < k) as u32)
+            .collect();
+        let points = Renumbering::new(old_points, &removed_points, &before);
+
+        // Cells that go and come (placed among the old cells by coordinates, while the old
+        // points are still there).
+        let mut removed_cells = Vec::new();
+        let mut removed_regions = Vec::new();
+        for &t in e.changed {
+            if let Some(c) = self.cell_of_slot.get_mut(t as usize)
+                && *c != NONE
+            {
+                removed_cells.push(*c);
+                let r = cover.region_of[*c as usize];
+                if r != NONE {
+                    removed_regions.push(r);
+                }
+                *c = NONE;
+            }
+        }
+        removed_cells.sort_unstable();
+        removed_regions.sort_unstable();
+        removed_regions.dedup();
+        let mut fresh: Vec<NewCell> = e
+            .changed
+            .iter()
+            .filter_map(|&t| {
+                let v = e.cdt.triangle(t)?;
+                let keys = v.map(|x| point_key(&coordinates(x)));
+                let rotation = (0..3).min_by_key(|&k| keys[k]).unwrap_or(0);
+                Some(NewCell {
+                    key: [0, 1, 2].map(|k| keys[(rotation + k) % 3]),
+                    slot: t,
+                    rotation,
+                })
+            })
+            .collect();
+        fresh.sort_unstable_by_key(|f| f.key);
+        let before: Vec<u32> = fresh
+            .iter()
+            .map(|f| {
+                mesh.cells
+                    .partition_point(|c| cell_coordinate_key(&mesh.points, &c[..3]) < f.key)
+                    as u32
+            })
+            .collect();
+        let cells = Renumbering::new(mesh.cells.len(), &removed_cells, &before);
+
+        // Renumber what is kept, then splice in what is new.
+        points.apply_all(mesh.cells.as_flattened_mut());
+        cells.apply_all(mesh.neighbors.as_flattened_mut());
+        cells.apply_all(&mut self.cell_of_slot);
+        points.apply_all(&mut self.point_of_vertex);
+        points.splice(
+            &mut mesh.points,
+            inserted.iter().map(|&(_, v)| coordinates(v)).collect(),
+        );
+        points.splice(
+            &mut self.vertex_of_point,
+            inserted.iter().map(|&(_, v)| v).collect(),
+        );
+        self.point_of_vertex.resize(e.cdt.point_count(), NONE);
+        for (j, &(_, v)) in inserted.iter().enumerate() {
+            self.point_of_vertex[v as usize] = points.inserted_at[j];
+        }
+        self.update_owners(mesh, &points, old_points, e);
+
+        self.cell_of_slot.resize(e.cdt.slot_count(), NONE);
+        for (j, f) in fresh.iter().enumerate() {
+            self.cell_of_slot[f.slot as usize] = cells.inserted_at[j];
+        }
+        let mut new_vertices = Vec::with_capacity(fresh.len());
+        let mut new_neighbors = Vec::with_capacity(fresh.len());
+        let mut new_kinds = Vec::with_capacity(fresh.len());
+        for f in &fresh {
+            let v = e.cdt.triangle(f.slot).unwrap_or([0; 3]);
+            let nb = e.cdt.neighbors(f.slot);
+            let at = |k: usize| (f.rotation + k) % 3;
+            let cell_of = |u: u32| {
+                if u == NO_NEIGHBOR {
+                    NONE
+                } else {
+                    self.cell_of_slot[u as usize]
+                }
+            };
+            let pv = |k: usize| self.point_of_vertex[v[at(k)] as usize];
+            new_vertices.push([pv(0), pv(1), pv(2), NONE]);
+            new_neighbors.push([
+                cell_of(nb[at(0)]),
+                cell_of(nb[at(1)]),
+                cell_of(nb[at(2)]),
+                NONE,
+            ]);
+            new_kinds.push(e.kind[f.slot as usize]);
+        }
+        let k = fresh.len();
+        cells.splice(&mut mesh.cells, new_vertices);
+        cells.splice(&mut mesh.neighbors, new_neighbors);
+        cells.splice(&mut mesh.kind, new_kinds);
+        cells.splice(&mut cover.region_of, vec![NONE; k]);
+        cells.splice(&mut cover.face_portal, vec![[NONE; 4]; k]);
+        cells.splice(
+            &mut self.slot_of_cell,
+            fresh.iter().map(|f| f.slot).collect(),
+        );
+        // Kept cells next to new ones point at them.
+        for &c in &cells.inserted_at {
+            for k in 0..3 {
+                let nb = mesh.neighbors[c as usize][k];
+                if nb == NONE
+                    || e.changed
+                        .binary_search(&self.slot_of_cell[nb as usize])
+                        .is_ok()
+                {
+                    continue;
+                }
+                let cv = mesh.cells[c as usize];
+                let back = (0..3)
+                    .find(|&j| !cv[..3].contains(&mesh.cells[nb as usize][j]))
+                    .unwrap_or(0);
+                mesh.neighbors[nb as usize][back] = c;
+            }
+        }
+        MeshDelta {
+            cells,
+            removed_regions,
+        }
+    }
+
+    /// Rewrites the packed owner lists of the points whose number or owners changed.
+    fn update_owners(
+        &self,
+        mesh: &mut CellMesh,
+        points: &Renumbering,
+        old_points: usize,
+        e: &TriangulationEdit<'_>,
+    ) {
+        let mut first = points.first_changed();
+        let mut end = points.end_changed();
+        for &v in e.owner_changed {
+            let p = self.point_of_vertex[v as usize];
+            if p != NONE {
+                first = first.min(p as usize);
+                end = end.max(p as usize + 1);
+            }
+        }
+        let new_points = mesh.points.len();
+        end = end.min(new_points);
+        if first >= end {
+            return;
+        }
+        let end_old = (end as i64 - (new_points as i64 - old_points as i64)) as usize;
+        let a = mesh.owner_start[first] as usize;
+        let b = mesh.owner_start[end_old] as usize;
+        let mut ids: Vec<ObstacleId> = Vec::new();
+        let mut starts = Vec::with_capacity(end - first);
+        for i in first..end {
+            starts.push((a + ids.len()) as u32);
+            let v = self.vertex_of_point[i] as usize;
+            ids.extend_from_slice(e.owners.get(v).map_or(&[][..], |o| o.as_slice()));
+        }
+        let diff = (a + ids.len()) as i64 - b as i64;
+        mesh.owner_ids.splice(a..b, ids);
+        mesh.owner_start.splice(first..end_old, starts);
+        if diff != 0 {
+            for x in &mut mesh.owner_start[end..] {
+                *x = (*x as i64 + diff) as u32;
+            }
+        }
+    }
+}
+
+/// The cells around point `p`, starting from a cell `start` that has it.
+pub(crate) fn cells_around(mesh: &CellMesh, start: u32, p: u32) -> Vec<u32> {
+    let mut out = vec![start];
+    let position = |c: u32| mesh.vertices(c).iter().position(|&v| v == p);
+    let limit = mesh.cells.len();
+    let mut closed = false;
+    // One way round (across the edge from p to the next vertex), then the other way if the
+    // fan is open (p on the hull).
+    for across in [2usize, 1] {
+        let mut c = start;
+        for _ in 0..limit {
+            let Some(i) = position(c) else { break };
+            let nb = mesh.neighbors[c as usize][(i + across) % 3];
+            if nb == NONE {
+                break;
+            }
+            if nb == start {
+                closed = true;
+                break;
+            }
+            out.push(nb);
+            c = nb;
+        }
+        if closed {
+            break;
+        }
+    }
+    out.sort_unstable();
+    out.dedup();
+    out
+}
