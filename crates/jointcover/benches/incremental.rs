@@ -31,17 +31,35 @@ fn bench(c: &mut Criterion) {
         })
     });
     g.finish();
+    // Where an update's time goes: the mean of each step over 100 more moves.
+    let runs = 100;
+    let mut sums: Vec<(&'static str, f64)> = Vec::new();
+    let (mut local, mut assembling) = (0.0, 0.0);
+    for _ in 0..runs {
+        inc.move_obstacle(id, [0.03 * sign, 0.02 * sign])
+            .unwrap_or_else(|e| panic!("{e}"));
+        sign = -sign;
+        let s = inc.last_update();
+        local += s.seconds_local;
+        assembling += s.seconds_assemble;
+        for (i, &(name, seconds)) in s.phases.iter().enumerate() {
+            if sums.len() <= i {
+                sums.push((name, 0.0));
+            }
+            sums[i].1 += seconds;
+        }
+    }
     let s = inc.last_update();
     eprintln!(
-        "last move: {} triangles changed, {} points out, {} in; {:.2} ms local, {:.2} ms assembling",
+        "last move: {} triangles changed, {} points out, {} in; mean of {runs} moves: {:.3} ms local, {:.3} ms assembling",
         s.triangles_changed,
         s.points_removed,
         s.points_inserted,
-        1e3 * s.seconds_local,
-        1e3 * s.seconds_assemble
+        1e3 * local / runs as f64,
+        1e3 * assembling / runs as f64
     );
-    for (name, seconds) in &s.phases {
-        eprintln!("  {name}: {:.3} ms", 1e3 * seconds);
+    for (name, seconds) in sums {
+        eprintln!("  {name}: {:.3} ms", 1e3 * seconds / runs as f64);
     }
 }
 

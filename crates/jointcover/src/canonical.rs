@@ -228,23 +228,34 @@ impl Renumbering {
     }
 
     /// The list after the edit: `list` without the deleted entries, with `inserted` (in
-    /// order) at their places.
-    pub(crate) fn splice<T>(&self, list: &mut Vec<T>, inserted: Vec<T>) {
+    /// order) at their places. Works on the window alone (`vacant` fills the slots it empties
+    /// meanwhile); the tail moves only if the length changes.
+    pub(crate) fn splice<T>(
+        &self,
+        list: &mut Vec<T>,
+        inserted: Vec<T>,
+        mut vacant: impl FnMut() -> T,
+    ) {
         let (lo, hi) = (self.lo as usize, self.hi as usize);
-        let window: Vec<T> = list.drain(lo..hi).collect();
-        let mut out = Vec::with_capacity(window.len() + inserted.len());
+        let mut out = Vec::with_capacity(hi - lo + inserted.len());
         let mut inserted = inserted.into_iter().zip(&self.before).peekable();
-        for (i, item) in window.into_iter().enumerate() {
-            let old = self.lo + i as u32;
-            while let Some((x, _)) = inserted.next_if(|&(_, &b)| b <= old) {
+        for i in lo..hi {
+            while let Some((x, _)) = inserted.next_if(|&(_, &b)| b as usize <= i) {
                 out.push(x);
             }
-            if self.table[i] != crate::mesh::NONE {
+            let item = std::mem::replace(&mut list[i], vacant());
+            if self.table[i - lo] != crate::mesh::NONE {
                 out.push(item);
             }
         }
         out.extend(inserted.map(|(x, _)| x));
-        list.splice(lo..lo, out);
+        if out.len() == hi - lo {
+            for (slot, x) in list[lo..hi].iter_mut().zip(out) {
+                *slot = x;
+            }
+        } else {
+            list.splice(lo..hi, out);
+        }
     }
 }
 
@@ -291,7 +302,7 @@ mod tests {
         assert_eq!(mapped, vec![0, 1, NONE, NONE, 4, 5, 6, NONE, 7, 8]);
         assert_eq!(r.inserted_at, vec![2, 3, 9]);
         let mut list: Vec<i32> = (0..10).collect();
-        r.splice(&mut list, vec![-1, -2, -3]);
+        r.splice(&mut list, vec![-1, -2, -3], || 0);
         assert_eq!(list, vec![0, 1, -1, -2, 4, 5, 6, 8, 9, -3]);
         let mut ids = vec![0, 4, 9, NONE, 8];
         r.apply_all(&mut ids);
@@ -304,6 +315,9 @@ mod tests {
         );
         assert_eq!(r.end_changed(), 5);
         assert_eq!(r.old_changed(), 2..5);
+        let mut list: Vec<i32> = (0..10).collect();
+        r.splice(&mut list, vec![-1], || 0);
+        assert_eq!(list, vec![0, 1, -1, 2, 3, 5, 6, 7, 8, 9]);
         let r = Renumbering::new(5, &[], &[]);
         assert_eq!(
             (0..5).map(|i| r.apply(i)).collect::<Vec<_>>(),

@@ -105,6 +105,10 @@ struct Tracked {
     kind: Vec<CellKind>,
 }
 
+/// Triangulation vertices and constrained pieces (vertex pairs, directed as sampled) of some
+/// boundaries.
+type BoundarySamples = (Vec<u32>, Vec<(u32, u32)>);
+
 /// The owners of a boundary piece with the side of each one's interior.
 type PieceOwners = SmallVec<[(ObstacleId, Interior); 2]>;
 
@@ -239,8 +243,10 @@ impl IncrementalCover2 {
 
     fn edit(&mut self, edit: PolygonEdit) -> Result<(), UpdateError> {
         let started = std::time::Instant::now();
+        let mut clock = PhaseClock::start();
         let (plane, placed) = apply_edit(&self.plane, &edit).map_err(UpdateError::Rejected)?;
         let n_old = self.plane.polygons.len();
+        clock.lap("scene edit");
         // The affected obstacles, in old ids: the edited one and everything it touches before
         // or after; then in new ids.
         let edited_old = match edit {
@@ -276,21 +282,30 @@ impl IncrementalCover2 {
         let everything = self.walls == WallsMode::None
             && (touches_box(&self.plane, edited_old) || touches_box(&plane, placed));
 
-        // 1. The old samples of the affected boundaries (old ids).
-        let in_old_scope =
-            |owners: &[ObstacleId]| everything || owners.iter().any(|o| affected_old.contains(o));
-        let old_vertices: Vec<u32> = (0..self.tracked.owners.len() as u32)
-            .filter(|&v| {
-                self.tracked.cdt.is_vertex(v) && in_old_scope(&self.tracked.owners[v as usize])
-            })
-            .collect();
-        let old_pieces: Vec<(u32, u32)> = self
-            .tracked
-            .pieces
-            .iter()
-            .filter(|(_, o)| everything || o.iter().any(|(id, _)| affected_old.contains(id)))
-            .map(|(&k, _)| k)
-            .collect();
+        // 1. The old samples of the affected boundaries (old ids): the old scene's ring
+        //    around them sampled again gives them bit for bit (as the triangulation holds
+        //    them); if anything is amiss, or with everything affected, scan for them.
+        let found = if everything {
+            None
+        } else {
+            let mut ring_old = affected_old.clone();
+            for &a in &affected_old {
+                ring_old.extend(partners(&self.plane.touching, a));
+            }
+            self.tracked.samples_of(
+                &sub_plane(&self.plane, &ring_old),
+                self.walls,
+                self.h,
+                &affected_old,
+            )
+        };
+        let (old_vertices, old_pieces) = match found {
+            Some(found) => found,
+            None => self
+                .tracked
+                .scan_samples(everything, |o| affected_old.contains(&o)),
+        };
+        clock.lap("old samples");
 
         // 2. Their new samples, by the rebuild's sampler, over the affected obstacles and
         //    those touching them.
@@ -301,23 +316,7 @@ impl IncrementalCover2 {
         let local = if everything {
             sample(&plane, self.walls, self.h)
         } else {
-            let sub = Planar::new(
-                plane.bounds,
-                plane
-                    .polygons
-                    .iter()
-                    .filter(|p| ring.contains(&p.id))
-                    .cloned()
-                    .collect(),
-                plane
-                    .walls
-                    .iter()
-                    .filter(|w| ring.contains(&w.id))
-                    .cloned()
-                    .collect(),
-                Vec::new(),
-            );
-            sample(&sub, self.walls, self.h)
+            sample(&sub_plane(&plane, &ring), self.walls, self.h)
         };
         let in_new_scope =
             |owners: &[ObstacleId]| everything || owners.iter().any(|o| affected_new.contains(o));
@@ -335,6 +334,7 @@ impl IncrementalCover2 {
                 ((a, b), i)
             })
             .collect();
+        clock.lap("sampling");
 
         // Renumber what is kept (ids are shifted by adding or removing an obstacle). Vertices
         // that lose the removed obstacle change owners; triangles inside it become free
@@ -446,6 +446,7 @@ impl IncrementalCover2 {
             }
             self.tracked.pieces.insert((a, b), s.owners.clone());
         }
+        clock.lap("triangulation edits");
         let mut changed = self.tracked.cdt.take_changes();
         if !kind_changed.is_empty() {
             changed.extend(kind_changed);
@@ -457,8 +458,8 @@ impl IncrementalCover2 {
             .resize(self.tracked.cdt.slot_count(), CellKind::Free);
         self.plane = plane;
         self.tracked.classify(&changed);
+        clock.lap("classification");
         let local_seconds = started.elapsed().as_secs_f64();
-        let mut clock = PhaseClock::start();
 
         // 4. The cover's mesh, in canonical numbering, then its regions, portals and
         //    complexes, patched where the mesh changed.
@@ -526,9 +527,10 @@ impl IncrementalCover2 {
             points: self.cover.mesh.points.len(),
             simplices: self.cover.mesh.cells.len(),
             refinement_rounds: 0,
-            phases: clock.phases.clone(),
+            phases: Vec::new(),
         };
         clock.lap("scene figures");
+        self.cover.stats.phases = clock.phases.clone();
         self.last = UpdateStats {
             affected: affected_new.into_iter().collect(),
             resampled_everything: everything,
@@ -562,7 +564,86 @@ fn renumber_cover(cover: &mut JointCover, edit: &PolygonEdit, n_old: usize) {
     }
 }
 
+/// The part of `plane` made of the obstacles in `ring` (same bounds, no touching pairs: the
+/// sampler does not use them).
+fn sub_plane(plane: &Planar, ring: &BTreeSet<ObstacleId>) -> Planar {
+    Planar::new(
+        plane.bounds,
+        plane
+            .polygons
+            .iter()
+            .filter(|p| ring.contains(&p.id))
+            .cloned()
+            .collect(),
+        plane
+            .walls
+            .iter()
+            .filter(|w| ring.contains(&w.id))
+            .cloned()
+            .collect(),
+        Vec::new(),
+    )
+}
+
 impl Tracked {
+    /// The vertices and constrained pieces of the boundaries of `affected`, from `sub` (the
+    /// scene around them) sampled again; `None` if a sample or piece is not in the
+    /// triangulation.
+    fn samples_of(
+        &self,
+        sub: &Planar,
+        walls: WallsMode,
+        h: f64,
+        affected: &BTreeSet<ObstacleId>,
+    ) -> Option<BoundarySamples> {
+        let old = sample(sub, walls, h);
+        let vertex: Vec<Option<u32>> = old
+            .points
+            .iter()
+            .map(|p| self.at.get(&key(p)).copied())
+            .collect();
+        let mut vertices = Vec::new();
+        for (i, owners) in old.owners.iter().enumerate() {
+            if owners.iter().any(|o| affected.contains(o)) {
+                vertices.push(vertex[i]?);
+            }
+        }
+        let mut pieces = Vec::new();
+        for s in &old.segments {
+            if s.owners.iter().any(|(o, _)| affected.contains(o)) {
+                let [a, b] = s.ends.map(|e| vertex[e as usize]);
+                let piece = (a?, b?);
+                if !self.pieces.contains_key(&piece) {
+                    return None;
+                }
+                pieces.push(piece);
+            }
+        }
+        vertices.sort_unstable();
+        vertices.dedup();
+        pieces.sort_unstable();
+        pieces.dedup();
+        Some((vertices, pieces))
+    }
+
+    /// The vertices and constrained pieces with an owner `in_scope` (all of them with
+    /// `all`), by scanning them all.
+    fn scan_samples(&self, all: bool, in_scope: impl Fn(ObstacleId) -> bool) -> BoundarySamples {
+        let vertices = (0..self.owners.len() as u32)
+            .filter(|&v| {
+                self.cdt.is_vertex(v)
+                    && (all || self.owners[v as usize].iter().any(|&o| in_scope(o)))
+            })
+            .collect();
+        let pieces = self
+            .pieces
+            .iter()
+            .filter(|(_, o)| all || o.iter().any(|&(id, _)| in_scope(id)))
+            .map(|(&k, _)| k)
+            .collect();
+        (vertices, pieces)
+    }
+
     /// A live triangle slot with vertex `v`.
     fn slot_at(&self, v: u32) -> Option<u32> {
         let from = self

@@ -175,25 +175,30 @@ impl Numbering {
         // Renumber what is kept, then splice in what is new.
         points.apply_all(mesh.cells.as_flattened_mut());
         cells.apply_all(mesh.neighbors.as_flattened_mut());
-        cells.apply_all(&mut self.cell_of_slot);
-        points.apply_all(&mut self.point_of_vertex);
         points.splice(
             &mut mesh.points,
             inserted.iter().map(|&(_, v)| coordinates(v)).collect(),
+            || [0.0; 3],
         );
         points.splice(
             &mut self.vertex_of_point,
             inserted.iter().map(|&(_, v)| v).collect(),
+            || NONE,
         );
         self.point_of_vertex.resize(e.cdt.point_count(), NONE);
-        for (j, &(_, v)) in inserted.iter().enumerate() {
-            self.point_of_vertex[v as usize] = points.inserted_at[j];
+        for i in points.first_changed()..points.end_changed() {
+            self.point_of_vertex[self.vertex_of_point[i] as usize] = i as u32;
         }
         self.update_owners(mesh, &points, old_points, e);
 
         self.cell_of_slot.resize(e.cdt.slot_count(), NONE);
-        for (j, f) in fresh.iter().enumerate() {
-            self.cell_of_slot[f.slot as usize] = cells.inserted_at[j];
+        cells.splice(
+            &mut self.slot_of_cell,
+            fresh.iter().map(|f| f.slot).collect(),
+            || NONE,
+        );
+        for i in cells.first_changed()..cells.end_changed() {
+            self.cell_of_slot[self.slot_of_cell[i] as usize] = i as u32;
         }
         let mut new_vertices = Vec::with_capacity(fresh.len());
         let mut new_neighbors = Vec::with_capacity(fresh.len());
@@ -220,15 +225,11 @@ impl Numbering {
             new_kinds.push(e.kind[f.slot as usize]);
         }
         let k = fresh.len();
-        cells.splice(&mut mesh.cells, new_vertices);
-        cells.splice(&mut mesh.neighbors, new_neighbors);
-        cells.splice(&mut mesh.kind, new_kinds);
-        cells.splice(&mut cover.region_of, vec![NONE; k]);
-        cells.splice(&mut cover.face_portal, vec![[NONE; 4]; k]);
-        cells.splice(
-            &mut self.slot_of_cell,
-            fresh.iter().map(|f| f.slot).collect(),
-        );
+        cells.splice(&mut mesh.cells, new_vertices, || [NONE; 4]);
+        cells.splice(&mut mesh.neighbors, new_neighbors, || [NONE; 4]);
+        cells.splice(&mut mesh.kind, new_kinds, || CellKind::Free);
+        cells.splice(&mut cover.region_of, vec![NONE; k], || NONE);
+        cells.splice(&mut cover.face_portal, vec![[NONE; 4]; k], || [NONE; 4]);
         // Kept cells next to new ones point at them.
         for &c in &cells.inserted_at {
             for k in 0..3 {

@@ -267,7 +267,20 @@ pub(crate) fn reassemble(
             portals: Vec::new(),
         })
         .collect();
-    rr.splice(&mut cover.regions, new_regions);
+    rr.splice(&mut cover.regions, new_regions, || Region {
+        id: RegionId(NONE),
+        label: RegionLabel {
+            obstacles: Vec::new(),
+            index: 0,
+        },
+        measure: 0.0,
+        centroid: [0.0; 3],
+        cells: 0,
+        contractible: false,
+        split: false,
+        hole: None,
+        portals: Vec::new(),
+    });
     for i in rr.first_changed()..rr.end_changed().min(cover.regions.len()) {
         cover.regions[i].id = RegionId(i as u32);
     }
@@ -348,25 +361,66 @@ pub(crate) fn reassemble(
         }
     }
 
+    // Faces that lose their portal: those of dead portals (in new cell numbers).
+    let cleared: Vec<(u32, usize)> = dead_portals
+        .iter()
+        .map(|&p| cover.portals[p as usize].faces[0])
+        .map(|(c, k)| (cr.apply(c), k as usize))
+        .filter(|&(c, _)| c != NONE)
+        .collect();
+
     // Splice the portals in.
-    pr.splice(&mut cover.portals, fresh_portals);
+    let new_edges: Vec<[RegionId; 2]> = fresh_portals.iter().map(|p| p.regions).collect();
+    pr.splice(&mut cover.portals, fresh_portals, || Portal {
+        id: PortalId(NONE),
+        regions: [RegionId(NONE); 2],
+        faces: Vec::new(),
+        width: 0.0,
+        centroid: [0.0; 3],
+    });
+    pr.splice(&mut cover.complex.edges, new_edges, || [RegionId(NONE); 2]);
     let portal_count = cover.portals.len();
-    for i in pr.first_changed()..pr.end_changed().min(portal_count) {
+    let window = pr.first_changed()..pr.end_changed().min(portal_count);
+    for i in window.clone() {
         cover.portals[i].id = PortalId(i as u32);
     }
-    pr.apply_all(cover.face_portal.as_flattened_mut());
+
+    // The portal of every face: cleared where portals went or cells are new, then written
+    // for the portals whose ids are new.
+    let mesh = &cover.mesh;
+    let face_portal = &mut cover.face_portal;
+    let mut set_both = |c: u32, k: usize, value: u32| {
+        face_portal[c as usize][k] = value;
+        let nb = mesh.neighbors[c as usize][k];
+        if nb != NONE {
+            face_portal[nb as usize][mesh.back_index(nb, c)] = value;
+        }
+    };
+    for &(c, k) in &cleared {
+        set_both(c, k, NONE);
+    }
+    for &c in new_cells {
+        for k in 0..3 {
+            set_both(c, k, NONE);
+        }
+    }
+    for i in window {
+        let (c, k) = cover.portals[i].faces[0];
+        set_both(c, k as usize, i as u32);
+    }
+    for &p in &relabelled {
+        let q = pr.apply(p);
+        if q != NONE {
+            cover.complex.edges[q as usize] = cover.portals[q as usize].regions;
+        }
+    }
+    for i in pr.first_changed()..pr.end_changed().min(portal_count) {
+        cover.complex.edges[i] = cover.portals[i].regions;
+    }
     let mut pushed: Vec<u32> = Vec::new();
     for &q in &pr.inserted_at {
-        let portal = &cover.portals[q as usize];
-        let (c, k) = portal.faces[0];
-        let nb = cover.mesh.neighbors[c as usize][k as usize];
-        cover.face_portal[c as usize][k as usize] = q;
-        let back = cover.mesh.back_index(nb, c);
-        cover.face_portal[nb as usize][back] = q;
-        for r in portal.regions {
-            pushed.push(r.0);
-        }
-        let [a, b] = portal.regions;
+        let [a, b] = cover.portals[q as usize].regions;
+        pushed.extend([a.0, b.0]);
         cover.regions[a.0 as usize].portals.push(PortalId(q));
         cover.regions[b.0 as usize].portals.push(PortalId(q));
     }
@@ -402,9 +456,8 @@ pub(crate) fn reassemble(
         mark_holes_of(&mut cover.regions, o);
     }
 
-    // 11. S_W's edges and G_A's simplices.
+    // 11. S_W (its edges are up to date) and G_A's simplices.
     cover.complex.region_count = cover.regions.len();
-    cover.complex.edges = cover.portals.iter().map(|p| p.regions).collect();
     if nerve_too {
         nerve.update(&mut cover.obstacle_graph);
     }
