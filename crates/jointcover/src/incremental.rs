@@ -480,8 +480,9 @@ impl IncrementalCover2 {
                 inserted_vertices: &inserted_vertices,
                 owner_changed: &owner_changed,
             },
+            &mut clock,
         );
-        clock.lap("mesh numbering");
+        clock.lap("numbering: neighbours of new cells");
         let mut set_changed_cells = Vec::new();
         for &v in &owner_changed {
             let Some(slot) = self.tracked.slot_at(v) else {
@@ -497,6 +498,7 @@ impl IncrementalCover2 {
         }
         set_changed_cells.sort_unstable();
         set_changed_cells.dedup();
+        clock.lap("cells with new owners");
         reassemble(
             &mut self.cover,
             &mut self.nerve,
@@ -506,8 +508,8 @@ impl IncrementalCover2 {
                 set_changed_cells: &set_changed_cells,
             },
             !renumbered,
+            &mut clock,
         );
-        clock.lap("regions and portals");
         if renumbered {
             self.cover.obstacles = planar_obstacle_infos(&self.plane);
             self.nerve = Nerve::new(

@@ -13,7 +13,7 @@ use finer_triangulate::{DynamicCdt2, NO_NEIGHBOR};
 use smallvec::SmallVec;
 
 use crate::canonical::{Renumbering, cell_coordinate_key, point_key};
-use crate::cover::JointCover;
+use crate::cover::{JointCover, PhaseClock};
 use crate::mesh::{CellKind, CellMesh, NONE};
 use crate::scene::ObstacleId;
 
@@ -97,6 +97,7 @@ impl Numbering {
         &mut self,
         cover: &mut JointCover,
         e: &TriangulationEdit<'_>,
+        clock: &mut PhaseClock,
     ) -> MeshDelta {
         let mesh = &mut cover.mesh;
         let old_points = mesh.points.len();
@@ -172,9 +173,11 @@ impl Numbering {
             .collect();
         let cells = Renumbering::new(mesh.cells.len(), &removed_cells, &before);
 
+        clock.lap("numbering: placing new points and cells");
         // Renumber what is kept, then splice in what is new.
         points.apply_all(mesh.cells.as_flattened_mut());
         cells.apply_all(mesh.neighbors.as_flattened_mut());
+        clock.lap("numbering: renumbering kept cells");
         points.splice(
             &mut mesh.points,
             inserted.iter().map(|&(_, v)| coordinates(v)).collect(),
@@ -230,6 +233,7 @@ impl Numbering {
         cells.splice(&mut mesh.kind, new_kinds, || CellKind::Free);
         cells.splice(&mut cover.region_of, vec![NONE; k], || NONE);
         cells.splice(&mut cover.face_portal, vec![[NONE; 4]; k], || [NONE; 4]);
+        clock.lap("numbering: splicing");
         // Kept cells next to new ones point at them.
         for &c in &cells.inserted_at {
             for k in 0..3 {

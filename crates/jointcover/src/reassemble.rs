@@ -13,6 +13,7 @@
 use std::cmp::Ordering;
 
 use crate::canonical::{Renumbering, insertion_point};
+use crate::cover::PhaseClock;
 use crate::cover::{
     JointCover, Portal, PortalId, Region, RegionId, make_portal, mark_holes_of,
     measure_and_centroid, portal_order, region_order, set_range,
@@ -51,6 +52,7 @@ pub(crate) fn reassemble(
     nerve: &mut Nerve,
     change: &Change<'_>,
     nerve_too: bool,
+    clock: &mut PhaseClock,
 ) {
     let mesh = &cover.mesh;
     let n = mesh.cells.len();
@@ -144,6 +146,7 @@ pub(crate) fn reassemble(
     deleted.sort_unstable();
     deleted.dedup();
 
+    clock.lap("reassembly: affected components");
     // 5. Flood them again, alone.
     let set_of: Vec<u32> = flooded.iter().map(|&(_, s)| s).collect();
     let sub = SubMesh::new(mesh, flooded.iter().map(|&(c, _)| c).collect());
@@ -164,6 +167,7 @@ pub(crate) fn reassemble(
         .collect();
     fresh.sort_by(|a, b| region_order((&a.set, &a.centroid), (&b.set, &b.centroid)));
 
+    clock.lap("reassembly: flooding");
     // 6. Region renumbering: the new regions merged among the kept ones.
     let is_deleted = |r: usize| deleted.binary_search(&(r as u32)).is_ok();
     let regions_renumbered = {
@@ -249,6 +253,7 @@ pub(crate) fn reassemble(
         q.regions = q.regions.map(|r| RegionId(rr.apply(r.0)));
     }
 
+    clock.lap("reassembly: region merge");
     // 7. Splice the regions in; number the cells of the new ones.
     let new_regions: Vec<Region> = fresh
         .iter()
@@ -291,6 +296,7 @@ pub(crate) fn reassemble(
         }
     }
 
+    clock.lap("reassembly: region splice");
     // 8. New portals: the faces of flooded cells between different regions.
     let mesh = &cover.mesh;
     let region_of = &cover.region_of;
@@ -317,6 +323,7 @@ pub(crate) fn reassemble(
     }
     fresh_portals.sort_by(portal_order);
 
+    clock.lap("reassembly: new portals");
     // 9. Portal renumbering.
     let portals_renumbered = {
         let old = &cover.portals;
@@ -369,6 +376,7 @@ pub(crate) fn reassemble(
         .filter(|&(c, _)| c != NONE)
         .collect();
 
+    clock.lap("reassembly: portal merge");
     // Splice the portals in.
     let new_edges: Vec<[RegionId; 2]> = fresh_portals.iter().map(|p| p.regions).collect();
     pr.splice(&mut cover.portals, fresh_portals, || Portal {
@@ -430,6 +438,7 @@ pub(crate) fn reassemble(
         cover.regions[r as usize].portals.sort_unstable();
     }
 
+    clock.lap("reassembly: portal splice");
     // 10. Label indices and hole numbers of the sets that changed.
     dirty_sets.sort();
     dirty_sets.dedup();
@@ -461,4 +470,5 @@ pub(crate) fn reassemble(
     if nerve_too {
         nerve.update(&mut cover.obstacle_graph);
     }
+    clock.lap("reassembly: labels, holes, G_A");
 }
