@@ -12,9 +12,12 @@
 //! of a point and segment set is unique, so it ends exactly as a rebuild's triangulation.
 //! Only the triangles the edit touched are classified again (free or inside an obstacle).
 //!
-//! The regions, labels, portals and complexes are then assembled from the updated cell mesh by
-//! the same code as a rebuild, over the whole mesh: that step is global (region labels are
-//! numbered across the scene) and is what an update still costs; see `docs/benchmarks.md`.
+//! The cover's cell mesh is kept in the rebuild's canonical numbering by merging the new points
+//! and cells among the kept ones (`crate::numbering`), and the regions, labels, portals, `S_W`
+//! and `G_A` are patched where the mesh changed (`crate::reassemble`): only the components of
+//! free cells that hold a changed cell are flooded again, and the new regions and portals are
+//! merged into the label and portal order. The result is the rebuild's cover bit for bit, ids
+//! included; see `docs/jointcover.md` and `docs/benchmarks.md`.
 //!
 //! With walls `"none"`, the box sides are sampled without an owner; an obstacle touching the
 //! box then changes samples this bookkeeping does not track, and the whole boundary is sampled
@@ -33,7 +36,9 @@ use crate::mesh::{CellKind, CellMesh, NONE};
 use crate::numbering::{Numbering, TriangulationEdit, cells_around};
 use crate::reassemble::{Change, reassemble};
 use crate::sample2::{Interior, key, sample};
-use crate::scene::{Geometry, ObstacleId, Planar, PolygonEdit, Scene, WallsMode, apply_edit};
+use crate::scene::{
+    Geometry, ObstacleId, Planar, Polygon, PolygonEdit, Scene, WallsMode, apply_edit, move_in_place,
+};
 use crate::{CoverError, DecomposeOptions, default_resolution};
 
 /// Why an update was refused or failed. A refused update leaves the cover as it was.
@@ -244,8 +249,26 @@ impl IncrementalCover2 {
     fn edit(&mut self, edit: PolygonEdit) -> Result<(), UpdateError> {
         let started = std::time::Instant::now();
         let mut clock = PhaseClock::start();
-        let (plane, placed) = apply_edit(&self.plane, &edit).map_err(UpdateError::Rejected)?;
         let n_old = self.plane.polygons.len();
+        // A move edits the scene in place; adding and removing renumber, so they copy it.
+        let (before, placed) = match edit {
+            PolygonEdit::Move { index, delta } => {
+                let old = self.plane.polygons.get(index).cloned();
+                let touching = self.plane.touching.clone();
+                let placed =
+                    move_in_place(&mut self.plane, index, delta).map_err(UpdateError::Rejected)?;
+                let polygon = old.ok_or(UpdateError::UnknownObstacle(index as u32 + 1))?;
+                (Before::Moved { polygon, touching }, Some(placed))
+            }
+            _ => {
+                let (plane, placed) =
+                    apply_edit(&self.plane, &edit).map_err(UpdateError::Rejected)?;
+                (
+                    Before::Whole(std::mem::replace(&mut self.plane, plane)),
+                    placed,
+                )
+            }
+        };
         clock.lap("scene edit");
         // The affected obstacles, in old ids: the edited one and everything it touches before
         // or after; then in new ids.
@@ -258,10 +281,10 @@ impl IncrementalCover2 {
         let mut affected_new: BTreeSet<ObstacleId> = BTreeSet::new();
         if let Some(p) = placed {
             affected_new.insert(p);
-            affected_new.extend(partners(&plane.touching, p));
+            affected_new.extend(partners(&self.plane.touching, p));
         }
         if let Some(e) = edited_old {
-            for q in partners(&self.plane.touching, e) {
+            for q in partners(before.touching(), e) {
                 if let Some(q) = edit.renumber(q, n_old) {
                     affected_new.insert(q);
                 }
@@ -272,15 +295,17 @@ impl IncrementalCover2 {
             .filter_map(|&a| edit.original_id(a, n_old))
             .collect();
         affected_old.extend(edited_old);
-        let touches_box = |p: &Planar, id: Option<ObstacleId>| {
-            id.and_then(|id| p.polygon(id)).is_some_and(|poly| {
+        let bounds = self.plane.bounds;
+        let touches_box = |poly: Option<&Polygon>| {
+            poly.is_some_and(|poly| {
                 poly.vertices
                     .iter()
-                    .any(|v| (0..2).any(|k| v[k] == p.bounds.min[k] || v[k] == p.bounds.max[k]))
+                    .any(|v| (0..2).any(|k| v[k] == bounds.min[k] || v[k] == bounds.max[k]))
             })
         };
         let everything = self.walls == WallsMode::None
-            && (touches_box(&self.plane, edited_old) || touches_box(&plane, placed));
+            && (touches_box(edited_old.and_then(|id| before.polygon(&self.plane, id)))
+                || touches_box(placed.and_then(|id| self.plane.polygon(id))));
 
         // 1. The old samples of the affected boundaries (old ids): the old scene's ring
         //    around them sampled again gives them bit for bit (as the triangulation holds
@@ -290,10 +315,10 @@ impl IncrementalCover2 {
         } else {
             let mut ring_old = affected_old.clone();
             for &a in &affected_old {
-                ring_old.extend(partners(&self.plane.touching, a));
+                ring_old.extend(partners(before.touching(), a));
             }
             self.tracked.samples_of(
-                &sub_plane(&self.plane, &ring_old),
+                &before.sub_plane(&self.plane, &ring_old),
                 self.walls,
                 self.h,
                 &affected_old,
@@ -311,12 +336,12 @@ impl IncrementalCover2 {
         //    those touching them.
         let mut ring = affected_new.clone();
         for &a in &affected_new {
-            ring.extend(partners(&plane.touching, a));
+            ring.extend(partners(&self.plane.touching, a));
         }
         let local = if everything {
-            sample(&plane, self.walls, self.h)
+            sample(&self.plane, self.walls, self.h)
         } else {
-            sample(&sub_plane(&plane, &ring), self.walls, self.h)
+            sample(&sub_plane(&self.plane, &ring), self.walls, self.h)
         };
         let in_new_scope =
             |owners: &[ObstacleId]| everything || owners.iter().any(|o| affected_new.contains(o));
@@ -456,7 +481,6 @@ impl IncrementalCover2 {
         self.tracked
             .kind
             .resize(self.tracked.cdt.slot_count(), CellKind::Free);
-        self.plane = plane;
         self.tracked.classify(&changed);
         clock.lap("classification");
         let local_seconds = started.elapsed().as_secs_f64();
@@ -562,6 +586,63 @@ fn renumber_cover(cover: &mut JointCover, edit: &PolygonEdit, n_old: usize) {
     for r in &mut cover.regions {
         for o in &mut r.label.obstacles {
             *o = map(*o);
+        }
+    }
+}
+
+/// The scene before an edit, as far as the update needs it.
+enum Before {
+    /// All of it (adding and removing renumber obstacles, so they copy the scene).
+    Whole(Planar),
+    /// A move changed one polygon in place: that polygon as it was, and the touching pairs.
+    Moved {
+        polygon: Polygon,
+        touching: Vec<[ObstacleId; 2]>,
+    },
+}
+
+impl Before {
+    /// The touching pairs before the edit.
+    fn touching(&self) -> &[[ObstacleId; 2]] {
+        match self {
+            Before::Whole(p) => &p.touching,
+            Before::Moved { touching, .. } => touching,
+        }
+    }
+
+    /// Polygon `id` before the edit.
+    fn polygon<'a>(&'a self, now: &'a Planar, id: ObstacleId) -> Option<&'a Polygon> {
+        match self {
+            Before::Whole(p) => p.polygon(id),
+            Before::Moved { polygon, .. } if polygon.id == id => Some(polygon),
+            Before::Moved { .. } => now.polygon(id),
+        }
+    }
+
+    /// [`sub_plane`] of the scene before the edit.
+    fn sub_plane(&self, now: &Planar, ring: &BTreeSet<ObstacleId>) -> Planar {
+        match self {
+            Before::Whole(p) => sub_plane(p, ring),
+            Before::Moved { polygon, .. } => {
+                let mut polygons: Vec<Polygon> = now
+                    .polygons
+                    .iter()
+                    .filter(|p| ring.contains(&p.id))
+                    .cloned()
+                    .collect();
+                for p in &mut polygons {
+                    if p.id == polygon.id {
+                        *p = polygon.clone();
+                    }
+                }
+                let walls = now
+                    .walls
+                    .iter()
+                    .filter(|w| ring.contains(&w.id))
+                    .cloned()
+                    .collect();
+                Planar::new(now.bounds, polygons, walls, Vec::new())
+            }
         }
     }
 }

@@ -190,6 +190,69 @@ pub(crate) fn apply_edit(
     ))
 }
 
+/// [`apply_edit`] of a move, in place: the same checks and the same resulting scene, without
+/// copying the other obstacles or rebuilding the grid. Returns the moved obstacle's id; a
+/// refused move leaves `plane` unchanged.
+pub(crate) fn move_in_place(
+    plane: &mut Planar,
+    index: usize,
+    delta: [f64; 2],
+) -> Result<ObstacleId, String> {
+    let Some(old) = plane.polygons.get(index) else {
+        return Err(format!("there is no obstacle with index {index}"));
+    };
+    if !delta.iter().all(|x| x.is_finite()) {
+        return Err(format!(
+            "obstacle \"{}\": the translation ({}, {}) is not finite",
+            old.name, delta[0], delta[1]
+        ));
+    }
+    let mut p = Polygon {
+        id: old.id,
+        name: old.name.clone(),
+        shape: old.shape,
+        vertices: old
+            .vertices
+            .iter()
+            .map(|v| [v[0] + delta[0], v[1] + delta[1]])
+            .collect(),
+    };
+    check_polygon(&mut p, &plane.bounds)?;
+    let bp = Aabb::of_points(&p.vertices);
+    let mut contacts: Vec<[ObstacleId; 2]> = Vec::new();
+    for j in plane.grid.in_box(&bp) {
+        let (j, q) = (j as usize, &plane.polygons[j as usize]);
+        if j == index || !bp.intersects(&plane.boxes[j]) {
+            continue;
+        }
+        match polygon_relation(&p.vertices, &q.vertices) {
+            PairRelation::Disjoint => {}
+            PairRelation::Touching => contacts.push([p.id.min(q.id), p.id.max(q.id)]),
+            PairRelation::Overlapping => {
+                return Err(format!(
+                    "obstacle \"{}\" would overlap obstacle \"{}\"",
+                    p.name, q.name
+                ));
+            }
+        }
+    }
+    for w in &plane.walls {
+        if touches_side(&p.vertices, &plane.bounds, w.side) {
+            contacts.push([p.id.min(w.id), p.id.max(w.id)]);
+        }
+    }
+    let id = p.id;
+    plane.touching.retain(|pair| pair[0] != id && pair[1] != id);
+    plane.touching.extend(contacts);
+    plane.touching.sort_unstable();
+    plane.touching.dedup();
+    let from = plane.boxes[index];
+    plane.grid.reposition(index as u32, &from, &bp);
+    plane.boxes[index] = bp;
+    plane.polygons[index] = p;
+    Ok(id)
+}
+
 /// The loader's checks for one polygon (finite, simple, inside the bounds), with its
 /// messages; made counter-clockwise.
 fn check_polygon(p: &mut Polygon, bounds: &Aabb<2>) -> Result<(), String> {
@@ -198,5 +261,60 @@ fn check_polygon(p: &mut Polygon, bounds: &Aabb<2>) -> Result<(), String> {
     match outside(&p.vertices, bounds) {
         Some(problem) => Err(format!("{what}: {problem}")),
         None => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::{Geometry, Scene};
+
+    fn plane() -> Planar {
+        let text = r#"{"format": "finer-scene/1", "dim": 2, "bounds": {"min": [0, 0], "max": [10, 6]},
+            "walls": "split", "obstacles": [
+              {"name": "a", "box": {"min": [1, 1], "max": [2, 2]}},
+              {"name": "b", "box": {"min": [2, 1], "max": [3, 2]}},
+              {"name": "c", "polygon": [[5, 1], [7, 1], [6, 3]]},
+              {"name": "d", "box": {"min": [8, 0], "max": [9, 1]}}],
+            "robot": {"kind": "point"}}"#;
+        match Scene::from_json_str(text, None).map(|s| s.geometry) {
+            Ok(Geometry::Planar(p)) => p,
+            other => panic!("{other:?}"),
+        }
+    }
+
+    /// Moving in place gives the scene `apply_edit` gives, grid included, and refuses the
+    /// same moves with the same messages.
+    #[test]
+    fn move_in_place_matches_apply_edit() {
+        for (index, delta) in [
+            (0, [0.0, 2.0]),   // a leaves b
+            (0, [-1.0, 0.0]),  // a touches the wall x = 0 and leaves b
+            (2, [-2.0, -1.0]), // c touches b's corner and the floor
+            (3, [0.5, 4.0]),   // d leaves the floor
+            (1, [-0.5, 0.0]),  // b overlaps a
+            (2, [6.0, 0.0]),   // c leaves the box
+            (0, [f64::NAN, 0.0]),
+        ] {
+            let old = plane();
+            let expected = apply_edit(&old, &PolygonEdit::Move { index, delta });
+            let mut moved = plane();
+            let got = move_in_place(&mut moved, index, delta);
+            match (expected, got) {
+                (Ok((p, placed)), Ok(id)) => {
+                    assert_eq!(placed, Some(id));
+                    assert_eq!(p.polygons, moved.polygons);
+                    assert_eq!(p.touching, moved.touching, "{index} {delta:?}");
+                    assert_eq!(p.boxes, moved.boxes);
+                    assert_eq!(p.grid, moved.grid);
+                }
+                (Err(a), Err(b)) => {
+                    assert_eq!(a, b);
+                    assert_eq!(moved.polygons, old.polygons, "refused moves change nothing");
+                    assert_eq!(moved.grid, old.grid);
+                }
+                (a, b) => panic!("{index} {delta:?}: {:?} vs {:?}", a.map(|x| x.1), b),
+            }
+        }
     }
 }

@@ -3,7 +3,7 @@
 use super::sweep::Aabb;
 
 /// Buckets of item indices per grid cell; an item is in every cell its box overlaps.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Grid<const D: usize> {
     origin: [f64; D],
     cell: f64,
@@ -83,6 +83,48 @@ impl<const D: usize> Grid<D> {
                 k += 1;
             }
         }
+    }
+
+    /// Indices of items whose boxes may meet the box `b` (every item whose box does is
+    /// among them), sorted, without repeats.
+    pub fn in_box(&self, b: &Aabb<D>) -> Vec<u32> {
+        let (lo, hi) = self.cell_range(&b.min, &b.max);
+        let mut out = Vec::new();
+        let mut idx = lo;
+        loop {
+            let mut flat = 0;
+            for k in (0..D).rev() {
+                flat = flat * self.dims[k] + idx[k];
+            }
+            out.extend_from_slice(&self.cells[flat]);
+            let mut k = 0;
+            loop {
+                if k == D {
+                    out.sort_unstable();
+                    out.dedup();
+                    return out;
+                }
+                if idx[k] < hi[k] {
+                    idx[k] += 1;
+                    break;
+                }
+                idx[k] = lo[k];
+                k += 1;
+            }
+        }
+    }
+
+    /// Moves item `i` from the cells of box `from` to those of box `to`, keeping every bucket
+    /// sorted (as [`Grid::new`] builds them).
+    pub fn reposition(&mut self, i: u32, from: &Aabb<D>, to: &Aabb<D>) {
+        let (lo, hi) = self.cell_range(&from.min, &from.max);
+        self.for_cells(&lo, &hi, |c, cells| cells[c].retain(|&x| x != i));
+        let (lo, hi) = self.cell_range(&to.min, &to.max);
+        self.for_cells(&lo, &hi, |c, cells| {
+            if let Err(at) = cells[c].binary_search(&i) {
+                cells[c].insert(at, i);
+            }
+        });
     }
 
     /// Indices of items whose boxes may contain `p`: the bucket of the one grid cell holding it

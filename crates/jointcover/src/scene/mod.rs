@@ -52,7 +52,7 @@ mod shapes;
 mod spatial;
 mod sweep;
 
-pub(crate) use edit2::{PolygonEdit, apply_edit};
+pub(crate) use edit2::{PolygonEdit, apply_edit, move_in_place};
 pub use error::{ProblemKind, SceneError, Within};
 pub use features::FeatureSizes;
 pub use planar::{Planar, Polygon, WallSegment};
