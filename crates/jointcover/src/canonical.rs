@@ -169,6 +169,11 @@ impl Renumbering {
         }
     }
 
+    /// Whether the list keeps its length (then only [`Self::old_changed`] moves).
+    pub(crate) fn keeps_length(&self) -> bool {
+        self.delta == 0
+    }
+
     /// The old positions whose entries may move (below them nothing does; past them, when
     /// the counts are equal, nothing does either).
     pub(crate) fn old_changed(&self) -> std::ops::Range<usize> {

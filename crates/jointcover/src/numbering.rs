@@ -175,8 +175,16 @@ impl Numbering {
 
         clock.lap("numbering: placing new points and cells");
         // Renumber what is kept, then splice in what is new.
-        points.apply_all(mesh.cells.as_flattened_mut());
-        cells.apply_all(mesh.neighbors.as_flattened_mut());
+        renumber_neighbors(mesh, &cells);
+        if points.keeps_length() {
+            // A cell's first vertex is its smallest: cells from the first one whose first
+            // vertex is past the window hold no vertex in it.
+            let end = points.old_changed().end as u32;
+            let last = mesh.cells.partition_point(|c| c[0] < end);
+            points.apply_all(mesh.cells[..last].as_flattened_mut());
+        } else {
+            points.apply_all(mesh.cells.as_flattened_mut());
+        }
         clock.lap("numbering: renumbering kept cells");
         points.splice(
             &mut mesh.points,
@@ -298,6 +306,33 @@ impl Numbering {
                 *x = (*x as i64 + diff) as u32;
             }
         }
+    }
+}
+
+/// Renumbers the neighbour ids held by the cells (old numbering, before the splice). If the
+/// cell count stays, only ids in the renumbered window change, and those are exactly the
+/// entries by which the window's cells' neighbours point back at them.
+fn renumber_neighbors(mesh: &mut CellMesh, cells: &Renumbering) {
+    if !cells.keeps_length() {
+        cells.apply_all(mesh.neighbors.as_flattened_mut());
+        return;
+    }
+    let mut fixes: Vec<(u32, usize, u32)> = Vec::new();
+    for o in cells.old_changed() {
+        let target = cells.apply(o as u32);
+        let ov = mesh.cells[o];
+        for k in 0..3 {
+            let x = mesh.neighbors[o][k];
+            if x == NONE {
+                continue;
+            }
+            let xv = mesh.cells[x as usize];
+            let back = (0..3).find(|&j| !ov[..3].contains(&xv[j])).unwrap_or(0);
+            fixes.push((x, back, target));
+        }
+    }
+    for (x, back, target) in fixes {
+        mesh.neighbors[x as usize][back] = target;
     }
 }
 

@@ -248,3 +248,67 @@ fn a_small_move_touches_little() {
     );
     assert_eq!(describe(inc.cover()), before);
 }
+
+#[path = "../benches/common/mod.rs"]
+mod generated;
+
+/// The scene file of a 2D geometry (walls split, the default).
+fn scene_json(plane: &finer_jointcover::scene::Planar) -> String {
+    let obstacles: Vec<String> = plane
+        .polygons
+        .iter()
+        .map(|p| {
+            let v: Vec<String> = p
+                .vertices
+                .iter()
+                .map(|q| format!("[{:?}, {:?}]", q[0], q[1]))
+                .collect();
+            format!(r#"{{"name": "{}", "polygon": [{}]}}"#, p.name, v.join(", "))
+        })
+        .collect();
+    let (lo, hi) = (plane.bounds.min, plane.bounds.max);
+    format!(
+        r#"{{"format": "finer-scene/1", "dim": 2, "bounds": {{"min": [{:?}, {:?}], "max": [{:?}, {:?}]}}, "obstacles": [{}]}}"#,
+        lo[0],
+        lo[1],
+        hi[0],
+        hi[1],
+        obstacles.join(", ")
+    )
+}
+
+/// On a scene of 100 polygons the edits' windows are a small part of the numbering (unlike
+/// the random scenes above): moves there and back, a move that changes the sample count,
+/// removing and adding, each compared with a rebuild bit for bit.
+#[test]
+fn edits_in_a_larger_scene_give_the_rebuilt_cover() {
+    let scene =
+        finer_jointcover::scene::Scene::from_json_str(&generated::polygons_2d(10), None).unwrap();
+    let mut inc = IncrementalCover2::new(&scene, &DecomposeOptions::default()).unwrap();
+    let options = DecomposeOptions {
+        resolution: Some(inc.resolution()),
+    };
+    let square = [[2.96, 2.96], [3.04, 2.96], [3.04, 3.04], [2.96, 3.04]];
+    let edits: Vec<Box<dyn Fn(&mut IncrementalCover2) -> Result<(), UpdateError>>> = vec![
+        Box::new(|c| c.move_obstacle(ObstacleId(45), [0.03, 0.02])),
+        Box::new(|c| c.move_obstacle(ObstacleId(45), [-0.03, -0.02])),
+        Box::new(|c| c.move_obstacle(ObstacleId(12), [0.05, -0.04])),
+        Box::new(|c| c.move_obstacle(ObstacleId(88), [-0.07, 0.06])),
+        Box::new(|c| c.remove_obstacle(ObstacleId(30))),
+        Box::new(move |c| c.add_obstacle("square", &square).map(|_| ())),
+        Box::new(|c| c.move_obstacle(ObstacleId(100), [0.01, 0.0])),
+    ];
+    for (k, e) in edits.iter().enumerate() {
+        e(&mut inc).unwrap_or_else(|err| panic!("edit {k}: {err}"));
+        let scene =
+            finer_jointcover::scene::Scene::from_json_str(&scene_json(inc.plane()), None).unwrap();
+        let fresh = decompose(&scene, &options).unwrap();
+        identical(inc.cover(), &fresh).unwrap_or_else(|err| panic!("after edit {k}: {err}"));
+        let total = fresh.mesh.cells.len();
+        assert!(
+            inc.last_update().triangles_changed * 10 < total,
+            "edit {k} changed {} of {total} triangles",
+            inc.last_update().triangles_changed
+        );
+    }
+}
