@@ -277,6 +277,9 @@ fn scene_json(plane: &finer_jointcover::scene::Planar) -> String {
     )
 }
 
+/// One edit of an incremental cover.
+type EditFn = Box<dyn Fn(&mut IncrementalCover2) -> Result<(), UpdateError>>;
+
 /// On a scene of 100 polygons the edits' windows are a small part of the numbering (unlike
 /// the random scenes above): moves there and back, a move that changes the sample count,
 /// removing and adding, each compared with a rebuild bit for bit.
@@ -289,7 +292,7 @@ fn edits_in_a_larger_scene_give_the_rebuilt_cover() {
         resolution: Some(inc.resolution()),
     };
     let square = [[2.96, 2.96], [3.04, 2.96], [3.04, 3.04], [2.96, 3.04]];
-    let edits: Vec<Box<dyn Fn(&mut IncrementalCover2) -> Result<(), UpdateError>>> = vec![
+    let edits: Vec<EditFn> = vec![
         Box::new(|c| c.move_obstacle(ObstacleId(45), [0.03, 0.02])),
         Box::new(|c| c.move_obstacle(ObstacleId(45), [-0.03, -0.02])),
         Box::new(|c| c.move_obstacle(ObstacleId(12), [0.05, -0.04])),
