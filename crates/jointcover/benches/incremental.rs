@@ -61,6 +61,28 @@ fn bench(c: &mut Criterion) {
     for (name, seconds) in sums {
         eprintln!("  {name}: {:.3} ms", 1e3 * seconds / runs as f64);
     }
+    // Removing and adding renumber obstacle ids: a rougher path, timed here only (mean of 10
+    // removals of the middle polygon, each added back at the end).
+    let (mut removing, mut adding) = (0.0, 0.0);
+    let rounds = 10;
+    for _ in 0..rounds {
+        let p = inc.plane().polygons[id.0 as usize - 1].clone();
+        let t = std::time::Instant::now();
+        inc.remove_obstacle(id).unwrap_or_else(|e| panic!("{e}"));
+        removing += t.elapsed().as_secs_f64();
+        let t = std::time::Instant::now();
+        inc.add_obstacle(&p.name, &p.vertices)
+            .unwrap_or_else(|e| panic!("{e}"));
+        adding += t.elapsed().as_secs_f64();
+    }
+    for (name, seconds) in &inc.last_update().phases {
+        eprintln!("  (last add) {name}: {:.3} ms", 1e3 * seconds);
+    }
+    eprintln!(
+        "remove one obstacle: {:.3} ms, add one: {:.3} ms (mean of {rounds})",
+        1e3 * removing / rounds as f64,
+        1e3 * adding / rounds as f64
+    );
 }
 
 criterion_group!(benches, bench);

@@ -340,14 +340,15 @@ impl Nerve {
         if set.len() < 2 {
             return;
         }
-        let n = self.count.entry(set.to_vec()).or_insert(0);
-        *n += 1;
-        if *n == 1 {
-            for &x in set {
-                self.by_member.entry(x).or_default().push(set.to_vec());
-            }
-            self.flipped.push(set.to_vec());
+        if let Some(n) = self.count.get_mut(set) {
+            *n += 1;
+            return;
         }
+        self.count.insert(set.to_vec(), 1);
+        for &x in set {
+            self.by_member.entry(x).or_default().push(set.to_vec());
+        }
+        self.flipped.push(set.to_vec());
     }
 
     /// A region with adjacency set `set` disappeared.
@@ -384,19 +385,25 @@ impl Nerve {
         })
     }
 
+    /// The maximal present sets, sorted: the simplices [`ObstacleGraph::from_sets`] gives for
+    /// the same sets.
+    pub(crate) fn maximal_sets(&self) -> Vec<Vec<ObstacleId>> {
+        let mut all: Vec<Vec<ObstacleId>> = self
+            .count
+            .keys()
+            .filter(|s| self.is_maximal(s))
+            .cloned()
+            .collect();
+        all.sort();
+        all
+    }
+
     /// Brings `graph`'s simplices (the maximal present sets, sorted) up to date with the adds
     /// and removes since the last call.
     pub(crate) fn update(&mut self, graph: &mut ObstacleGraph) {
         let flipped = std::mem::take(&mut self.flipped);
         if flipped.iter().any(|s| s.len() > MAX_EXPANDED) {
-            let mut all: Vec<Vec<ObstacleId>> = self
-                .count
-                .keys()
-                .filter(|s| self.is_maximal(s))
-                .cloned()
-                .collect();
-            all.sort();
-            graph.simplices = all;
+            graph.simplices = self.maximal_sets();
             return;
         }
         let mut candidates: BTreeSet<Vec<ObstacleId>> = BTreeSet::new();
@@ -472,6 +479,42 @@ mod tests {
             h.components(),
             vec![vec![o(1), o(2)], vec![o(4)], vec![o(5)]]
         );
+    }
+
+    /// The nerve kept up to date region by region has the simplices of a fresh nerve.
+    #[test]
+    fn nerve_updates_match_from_sets() {
+        let sets: Vec<Vec<ObstacleId>> = vec![
+            vec![o(1), o(2)],
+            vec![o(1), o(2), o(3)],
+            vec![o(3), o(4)],
+            vec![o(2), o(3)],
+            vec![o(1), o(2), o(3)],
+            vec![o(4)],
+            vec![o(2), o(4), o(5)],
+        ];
+        let mut nerve = Nerve::new(std::iter::empty());
+        let mut graph = ObstacleGraph::from_sets((1..=5).map(o).collect(), Vec::new());
+        let mut present: Vec<Vec<ObstacleId>> = Vec::new();
+        // Add them one by one, then remove them in another order, checking every step.
+        let order: Vec<(bool, usize)> = (0..sets.len())
+            .map(|i| (true, i))
+            .chain([4, 1, 6, 0, 2, 3, 5].map(|i| (false, i)))
+            .collect();
+        for (add, i) in order {
+            if add {
+                nerve.add(&sets[i]);
+                present.push(sets[i].clone());
+            } else {
+                nerve.remove(&sets[i]);
+                let at = present.iter().position(|s| *s == sets[i]).unwrap();
+                present.remove(at);
+            }
+            nerve.update(&mut graph);
+            let fresh = ObstacleGraph::from_sets((1..=5).map(o).collect(), present.clone());
+            assert_eq!(graph.simplices, fresh.simplices, "{add} {i}");
+            assert_eq!(nerve.maximal_sets(), fresh.simplices);
+        }
     }
 
     #[test]

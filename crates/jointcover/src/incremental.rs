@@ -368,7 +368,11 @@ impl IncrementalCover2 {
         let mut kind_changed: Vec<u32> = Vec::new();
         let renumbered = !matches!(edit, PolygonEdit::Move { .. });
         if renumbered {
+            let moves = |o: &ObstacleId| edit.renumber(*o, n_old) != Some(*o);
             for (v, list) in self.tracked.owners.iter_mut().enumerate() {
+                if !list.iter().any(moves) {
+                    continue;
+                }
                 let before = list.len();
                 list.retain(|o| edit.renumber(*o, n_old).is_some());
                 if list.len() != before {
@@ -379,6 +383,9 @@ impl IncrementalCover2 {
                 }
             }
             for list in self.tracked.pieces.values_mut() {
+                if !list.iter().any(|(o, _)| moves(o)) {
+                    continue;
+                }
                 list.retain(|(o, _)| edit.renumber(*o, n_old).is_some());
                 for (o, _) in list.iter_mut() {
                     *o = edit.renumber(*o, n_old).unwrap_or(*o);
@@ -542,10 +549,10 @@ impl IncrementalCover2 {
                     .iter()
                     .map(|r| r.label.obstacles.as_slice()),
             );
-            self.cover.obstacle_graph = ObstacleGraph::from_sets(
-                self.cover.obstacles.iter().map(|o| o.id).collect(),
-                self.cover.regions.iter().map(|r| r.label.obstacles.clone()),
-            );
+            self.cover.obstacle_graph = ObstacleGraph {
+                vertices: self.cover.obstacles.iter().map(|o| o.id).collect(),
+                simplices: self.nerve.maximal_sets(),
+            };
         }
         self.cover.free_measure = free_area(&self.plane);
         self.cover.stats = Stats {
