@@ -31,14 +31,57 @@ fn bench(c: &mut Criterion) {
         })
     });
     g.finish();
+    // Where an update's time goes: the mean of each step over 100 more moves.
+    let runs = 100;
+    let mut sums: Vec<(&'static str, f64)> = Vec::new();
+    let (mut local, mut assembling) = (0.0, 0.0);
+    for _ in 0..runs {
+        inc.move_obstacle(id, [0.03 * sign, 0.02 * sign])
+            .unwrap_or_else(|e| panic!("{e}"));
+        sign = -sign;
+        let s = inc.last_update();
+        local += s.seconds_local;
+        assembling += s.seconds_assemble;
+        for (i, &(name, seconds)) in s.phases.iter().enumerate() {
+            if sums.len() <= i {
+                sums.push((name, 0.0));
+            }
+            sums[i].1 += seconds;
+        }
+    }
     let s = inc.last_update();
     eprintln!(
-        "last move: {} triangles changed, {} points out, {} in; {:.2} ms local, {:.2} ms assembling",
+        "last move: {} triangles changed, {} points out, {} in; mean of {runs} moves: {:.3} ms local, {:.3} ms assembling",
         s.triangles_changed,
         s.points_removed,
         s.points_inserted,
-        1e3 * s.seconds_local,
-        1e3 * s.seconds_assemble
+        1e3 * local / runs as f64,
+        1e3 * assembling / runs as f64
+    );
+    for (name, seconds) in sums {
+        eprintln!("  {name}: {:.3} ms", 1e3 * seconds / runs as f64);
+    }
+    // Removing and adding renumber obstacle ids: a rougher path, timed here only (mean of 10
+    // removals of the middle polygon, each added back at the end).
+    let (mut removing, mut adding) = (0.0, 0.0);
+    let rounds = 10;
+    for _ in 0..rounds {
+        let p = inc.plane().polygons[id.0 as usize - 1].clone();
+        let t = std::time::Instant::now();
+        inc.remove_obstacle(id).unwrap_or_else(|e| panic!("{e}"));
+        removing += t.elapsed().as_secs_f64();
+        let t = std::time::Instant::now();
+        inc.add_obstacle(&p.name, &p.vertices)
+            .unwrap_or_else(|e| panic!("{e}"));
+        adding += t.elapsed().as_secs_f64();
+    }
+    for (name, seconds) in &inc.last_update().phases {
+        eprintln!("  (last add) {name}: {:.3} ms", 1e3 * seconds);
+    }
+    eprintln!(
+        "remove one obstacle: {:.3} ms, add one: {:.3} ms (mean of {rounds})",
+        1e3 * removing / rounds as f64,
+        1e3 * adding / rounds as f64
     );
 }
 

@@ -12,9 +12,12 @@
 //! of a point and segment set is unique, so it ends exactly as a rebuild's triangulation.
 //! Only the triangles the edit touched are classified again (free or inside an obstacle).
 //!
-//! The regions, labels, portals and complexes are then assembled from the updated cell mesh by
-//! the same code as a rebuild, over the whole mesh: that step is global (region labels are
-//! numbered across the scene) and is what an update still costs; see `docs/benchmarks.md`.
+//! The cover's cell mesh is kept in the rebuild's canonical numbering by merging the new points
+//! and cells among the kept ones (`crate::numbering`), and the regions, labels, portals, `S_W`
+//! and `G_A` are patched where the mesh changed (`crate::reassemble`): only the components of
+//! free cells that hold a changed cell are flooded again, and the new regions and portals are
+//! merged into the label and portal order. The result is the rebuild's cover bit for bit, ids
+//! included; see `docs/jointcover.md` and `docs/benchmarks.md`.
 //!
 //! With walls `"none"`, the box sides are sampled without an owner; an obstacle touching the
 //! box then changes samples this bookkeeping does not track, and the whole boundary is sampled
@@ -27,10 +30,15 @@ use smallvec::SmallVec;
 use finer_triangulate::{DynamicCdt2, NO_NEIGHBOR};
 
 use crate::build2::{free_area, planar_obstacle_infos};
-use crate::cover::{JointCover, Stats, assemble};
+use crate::cover::{JointCover, PhaseClock, Stats, assemble};
+use crate::graph::{Nerve, ObstacleGraph};
 use crate::mesh::{CellKind, CellMesh, NONE};
+use crate::numbering::{Numbering, TriangulationEdit, cells_around};
+use crate::reassemble::{Change, reassemble};
 use crate::sample2::{Interior, key, sample};
-use crate::scene::{Geometry, ObstacleId, Planar, PolygonEdit, Scene, WallsMode, apply_edit};
+use crate::scene::{
+    Geometry, ObstacleId, Planar, Polygon, PolygonEdit, Scene, WallsMode, apply_edit, move_in_place,
+};
 use crate::{CoverError, DecomposeOptions, default_resolution};
 
 /// Why an update was refused or failed. A refused update leaves the cover as it was.
@@ -69,6 +77,8 @@ pub struct UpdateStats {
     pub seconds_local: f64,
     /// Seconds spent assembling regions, labels and portals.
     pub seconds_assemble: f64,
+    /// Seconds spent in each step, in order.
+    pub phases: Vec<(&'static str, f64)>,
 }
 
 /// A 2D joint cover that follows obstacle edits (see the module documentation).
@@ -79,6 +89,10 @@ pub struct IncrementalCover2 {
     plane: Planar,
     tracked: Tracked,
     cover: JointCover,
+    /// Triangulation vertices and slots against the cover's point and cell numbers.
+    numbering: Numbering,
+    /// The regions' adjacency sets, for `G_A`.
+    nerve: Nerve,
     last: UpdateStats,
 }
 
@@ -95,6 +109,10 @@ struct Tracked {
     /// What fills each triangle slot.
     kind: Vec<CellKind>,
 }
+
+/// Triangulation vertices and constrained pieces (vertex pairs, directed as sampled) of some
+/// boundaries.
+type BoundarySamples = (Vec<u32>, Vec<(u32, u32)>);
 
 /// The owners of a boundary piece with the side of each one's interior.
 type PieceOwners = SmallVec<[(ObstacleId, Interior); 2]>;
@@ -140,7 +158,8 @@ impl IncrementalCover2 {
         let all: Vec<u32> = tracked.cdt.triangles().collect();
         tracked.classify(&all);
         let local = started.elapsed().as_secs_f64();
-        let cover = tracked.cover(plane, h, started)?;
+        let (cover, numbering) = tracked.cover(plane, h, started)?;
+        let nerve = Nerve::new(cover.regions.iter().map(|r| r.label.obstacles.as_slice()));
         let last = UpdateStats {
             resampled_everything: true,
             points_inserted: samples.points.len(),
@@ -155,6 +174,8 @@ impl IncrementalCover2 {
             plane: plane.clone(),
             tracked,
             cover,
+            numbering,
+            nerve,
             last,
         })
     }
@@ -227,8 +248,28 @@ impl IncrementalCover2 {
 
     fn edit(&mut self, edit: PolygonEdit) -> Result<(), UpdateError> {
         let started = std::time::Instant::now();
-        let (plane, placed) = apply_edit(&self.plane, &edit).map_err(UpdateError::Rejected)?;
+        let mut clock = PhaseClock::start();
         let n_old = self.plane.polygons.len();
+        // A move edits the scene in place; adding and removing renumber, so they copy it.
+        let (before, placed) = match edit {
+            PolygonEdit::Move { index, delta } => {
+                let old = self.plane.polygons.get(index).cloned();
+                let touching = self.plane.touching.clone();
+                let placed =
+                    move_in_place(&mut self.plane, index, delta).map_err(UpdateError::Rejected)?;
+                let polygon = old.ok_or(UpdateError::UnknownObstacle(index as u32 + 1))?;
+                (Before::Moved { polygon, touching }, Some(placed))
+            }
+            _ => {
+                let (plane, placed) =
+                    apply_edit(&self.plane, &edit).map_err(UpdateError::Rejected)?;
+                (
+                    Before::Whole(std::mem::replace(&mut self.plane, plane)),
+                    placed,
+                )
+            }
+        };
+        clock.lap("scene edit");
         // The affected obstacles, in old ids: the edited one and everything it touches before
         // or after; then in new ids.
         let edited_old = match edit {
@@ -240,10 +281,10 @@ impl IncrementalCover2 {
         let mut affected_new: BTreeSet<ObstacleId> = BTreeSet::new();
         if let Some(p) = placed {
             affected_new.insert(p);
-            affected_new.extend(partners(&plane.touching, p));
+            affected_new.extend(partners(&self.plane.touching, p));
         }
         if let Some(e) = edited_old {
-            for q in partners(&self.plane.touching, e) {
+            for q in partners(before.touching(), e) {
                 if let Some(q) = edit.renumber(q, n_old) {
                     affected_new.insert(q);
                 }
@@ -254,58 +295,53 @@ impl IncrementalCover2 {
             .filter_map(|&a| edit.original_id(a, n_old))
             .collect();
         affected_old.extend(edited_old);
-        let touches_box = |p: &Planar, id: Option<ObstacleId>| {
-            id.and_then(|id| p.polygon(id)).is_some_and(|poly| {
+        let bounds = self.plane.bounds;
+        let touches_box = |poly: Option<&Polygon>| {
+            poly.is_some_and(|poly| {
                 poly.vertices
                     .iter()
-                    .any(|v| (0..2).any(|k| v[k] == p.bounds.min[k] || v[k] == p.bounds.max[k]))
+                    .any(|v| (0..2).any(|k| v[k] == bounds.min[k] || v[k] == bounds.max[k]))
             })
         };
         let everything = self.walls == WallsMode::None
-            && (touches_box(&self.plane, edited_old) || touches_box(&plane, placed));
+            && (touches_box(edited_old.and_then(|id| before.polygon(&self.plane, id)))
+                || touches_box(placed.and_then(|id| self.plane.polygon(id))));
 
-        // 1. The old samples of the affected boundaries (old ids).
-        let in_old_scope =
-            |owners: &[ObstacleId]| everything || owners.iter().any(|o| affected_old.contains(o));
-        let old_vertices: Vec<u32> = (0..self.tracked.owners.len() as u32)
-            .filter(|&v| {
-                self.tracked.cdt.is_vertex(v) && in_old_scope(&self.tracked.owners[v as usize])
-            })
-            .collect();
-        let old_pieces: Vec<(u32, u32)> = self
-            .tracked
-            .pieces
-            .iter()
-            .filter(|(_, o)| everything || o.iter().any(|(id, _)| affected_old.contains(id)))
-            .map(|(&k, _)| k)
-            .collect();
+        // 1. The old samples of the affected boundaries (old ids): the old scene's ring
+        //    around them sampled again gives them bit for bit (as the triangulation holds
+        //    them); if anything is amiss, or with everything affected, scan for them.
+        let found = if everything {
+            None
+        } else {
+            let mut ring_old = affected_old.clone();
+            for &a in &affected_old {
+                ring_old.extend(partners(before.touching(), a));
+            }
+            self.tracked.samples_of(
+                &before.sub_plane(&self.plane, &ring_old),
+                self.walls,
+                self.h,
+                &affected_old,
+            )
+        };
+        let (old_vertices, old_pieces) = match found {
+            Some(found) => found,
+            None => self
+                .tracked
+                .scan_samples(everything, |o| affected_old.contains(&o)),
+        };
+        clock.lap("old samples");
 
         // 2. Their new samples, by the rebuild's sampler, over the affected obstacles and
         //    those touching them.
         let mut ring = affected_new.clone();
         for &a in &affected_new {
-            ring.extend(partners(&plane.touching, a));
+            ring.extend(partners(&self.plane.touching, a));
         }
         let local = if everything {
-            sample(&plane, self.walls, self.h)
+            sample(&self.plane, self.walls, self.h)
         } else {
-            let sub = Planar::new(
-                plane.bounds,
-                plane
-                    .polygons
-                    .iter()
-                    .filter(|p| ring.contains(&p.id))
-                    .cloned()
-                    .collect(),
-                plane
-                    .walls
-                    .iter()
-                    .filter(|w| ring.contains(&w.id))
-                    .cloned()
-                    .collect(),
-                Vec::new(),
-            );
-            sample(&sub, self.walls, self.h)
+            sample(&sub_plane(&self.plane, &ring), self.walls, self.h)
         };
         let in_new_scope =
             |owners: &[ObstacleId]| everything || owners.iter().any(|o| affected_new.contains(o));
@@ -323,28 +359,50 @@ impl IncrementalCover2 {
                 ((a, b), i)
             })
             .collect();
+        clock.lap("sampling");
 
-        // Renumber what is kept (ids are shifted by adding or removing an obstacle).
-        if !matches!(edit, PolygonEdit::Move { .. }) {
-            for list in &mut self.tracked.owners {
+        // Renumber what is kept (ids are shifted by adding or removing an obstacle). Vertices
+        // that lose the removed obstacle change owners; triangles inside it become free
+        // without the triangulation noticing, so they count as changed.
+        let mut owner_changed: Vec<u32> = Vec::new();
+        let mut kind_changed: Vec<u32> = Vec::new();
+        let renumbered = !matches!(edit, PolygonEdit::Move { .. });
+        if renumbered {
+            let moves = |o: &ObstacleId| edit.renumber(*o, n_old) != Some(*o);
+            for (v, list) in self.tracked.owners.iter_mut().enumerate() {
+                if !list.iter().any(moves) {
+                    continue;
+                }
+                let before = list.len();
                 list.retain(|o| edit.renumber(*o, n_old).is_some());
+                if list.len() != before {
+                    owner_changed.push(v as u32);
+                }
                 for o in list.iter_mut() {
                     *o = edit.renumber(*o, n_old).unwrap_or(*o);
                 }
             }
             for list in self.tracked.pieces.values_mut() {
+                if !list.iter().any(|(o, _)| moves(o)) {
+                    continue;
+                }
                 list.retain(|(o, _)| edit.renumber(*o, n_old).is_some());
                 for (o, _) in list.iter_mut() {
                     *o = edit.renumber(*o, n_old).unwrap_or(*o);
                 }
             }
-            for k in &mut self.tracked.kind {
+            for (t, k) in self.tracked.kind.iter_mut().enumerate() {
                 if let CellKind::Obstacle(o) = *k {
-                    *k = edit
-                        .renumber(o, n_old)
-                        .map_or(CellKind::Free, CellKind::Obstacle);
+                    *k = match edit.renumber(o, n_old) {
+                        Some(o) => CellKind::Obstacle(o),
+                        None => {
+                            kind_changed.push(t as u32);
+                            CellKind::Free
+                        }
+                    };
                 }
             }
+            renumber_cover(&mut self.cover, &edit, n_old);
         }
 
         // 3. Edit the triangulation: drop old pieces and samples the rebuild would not have,
@@ -362,6 +420,8 @@ impl IncrementalCover2 {
             }
         }
         let mut removed = 0;
+        let mut removed_vertices: Vec<u32> = Vec::new();
+        let mut inserted_vertices: Vec<u32> = Vec::new();
         for v in old_vertices {
             let k = point_key(&self.tracked.cdt, v);
             if new_points.contains_key(&k) {
@@ -374,6 +434,7 @@ impl IncrementalCover2 {
             })?;
             self.tracked.at.remove(&k);
             self.tracked.owners[v as usize].clear();
+            removed_vertices.push(v);
             removed += 1;
         }
         let mut inserted = 0;
@@ -391,10 +452,14 @@ impl IncrementalCover2 {
                     if self.tracked.owners.len() <= v as usize {
                         self.tracked.owners.resize(v as usize + 1, SmallVec::new());
                     }
+                    inserted_vertices.push(v);
                     inserted += 1;
                     v
                 }
             };
+            if self.tracked.owners[v as usize] != local.owners[i] {
+                owner_changed.push(v);
+            }
             self.tracked.owners[v as usize] = local.owners[i].clone();
             vertex_of_local[i] = v;
         }
@@ -413,14 +478,92 @@ impl IncrementalCover2 {
             }
             self.tracked.pieces.insert((a, b), s.owners.clone());
         }
-        let changed = self.tracked.cdt.take_changes();
+        clock.lap("triangulation edits");
+        let mut changed = self.tracked.cdt.take_changes();
+        if !kind_changed.is_empty() {
+            changed.extend(kind_changed);
+            changed.sort_unstable();
+            changed.dedup();
+        }
         self.tracked
             .kind
             .resize(self.tracked.cdt.slot_count(), CellKind::Free);
-        self.plane = plane;
         self.tracked.classify(&changed);
+        clock.lap("classification");
         let local_seconds = started.elapsed().as_secs_f64();
-        self.cover = self.tracked.cover(&self.plane, self.h, started)?;
+
+        // 4. The cover's mesh, in canonical numbering, then its regions, portals and
+        //    complexes, patched where the mesh changed.
+        owner_changed.sort_unstable();
+        owner_changed.dedup();
+        owner_changed.retain(|&v| {
+            self.tracked.cdt.is_vertex(v) && inserted_vertices.binary_search(&v).is_err()
+        });
+        inserted_vertices.sort_unstable();
+        let delta = self.numbering.update(
+            &mut self.cover,
+            &TriangulationEdit {
+                cdt: &self.tracked.cdt,
+                owners: &self.tracked.owners,
+                kind: &self.tracked.kind,
+                changed: &changed,
+                removed_vertices: &removed_vertices,
+                inserted_vertices: &inserted_vertices,
+                owner_changed: &owner_changed,
+            },
+            &mut clock,
+        );
+        clock.lap("numbering: neighbours of new cells");
+        let mut set_changed_cells = Vec::new();
+        for &v in &owner_changed {
+            let Some(slot) = self.tracked.slot_at(v) else {
+                continue;
+            };
+            let (c, p) = (
+                self.numbering.cell_of_slot[slot as usize],
+                self.numbering.point_of_vertex[v as usize],
+            );
+            if c != NONE && p != NONE {
+                set_changed_cells.extend(cells_around(&self.cover.mesh, c, p));
+            }
+        }
+        set_changed_cells.sort_unstable();
+        set_changed_cells.dedup();
+        clock.lap("cells with new owners");
+        reassemble(
+            &mut self.cover,
+            &mut self.nerve,
+            &Change {
+                cells: &delta.cells,
+                removed_regions: &delta.removed_regions,
+                set_changed_cells: &set_changed_cells,
+            },
+            !renumbered,
+            &mut clock,
+        );
+        if renumbered {
+            self.cover.obstacles = planar_obstacle_infos(&self.plane);
+            self.nerve = Nerve::new(
+                self.cover
+                    .regions
+                    .iter()
+                    .map(|r| r.label.obstacles.as_slice()),
+            );
+            self.cover.obstacle_graph = ObstacleGraph {
+                vertices: self.cover.obstacles.iter().map(|o| o.id).collect(),
+                simplices: self.nerve.maximal_sets(),
+            };
+        }
+        self.cover.free_measure = free_area(&self.plane);
+        self.cover.stats = Stats {
+            seconds: started.elapsed().as_secs_f64(),
+            points: self.cover.mesh.points.len(),
+            simplices: self.cover.mesh.cells.len(),
+            refinement_rounds: 0,
+            phases: Vec::new(),
+        };
+        clock.lap("scene figures");
+        self.cover.stats.phases = clock.phases.clone();
         self.last = UpdateStats {
             affected: affected_new.into_iter().collect(),
             resampled_everything: everything,
@@ -429,12 +572,185 @@ impl IncrementalCover2 {
             triangles_changed: changed.len(),
             seconds_local: local_seconds,
             seconds_assemble: started.elapsed().as_secs_f64() - local_seconds,
+            phases: clock.phases,
         };
         Ok(())
     }
 }
 
+/// Renumbers the obstacle ids in a cover after adding or removing an obstacle (the removed
+/// obstacle's id stays where it is: everything holding it is rebuilt).
+fn renumber_cover(cover: &mut JointCover, edit: &PolygonEdit, n_old: usize) {
+    let map = |o: ObstacleId| edit.renumber(o, n_old).unwrap_or(o);
+    for o in &mut cover.mesh.owner_ids {
+        *o = map(*o);
+    }
+    for k in &mut cover.mesh.kind {
+        if let CellKind::Obstacle(o) = *k {
+            *k = CellKind::Obstacle(map(o));
+        }
+    }
+    for r in &mut cover.regions {
+        for o in &mut r.label.obstacles {
+            *o = map(*o);
+        }
+    }
+}
+
+/// The scene before an edit, as far as the update needs it.
+enum Before {
+    /// All of it (adding and removing renumber obstacles, so they copy the scene).
+    Whole(Planar),
+    /// A move changed one polygon in place: that polygon as it was, and the touching pairs.
+    Moved {
+        polygon: Polygon,
+        touching: Vec<[ObstacleId; 2]>,
+    },
+}
+
+impl Before {
+    /// The touching pairs before the edit.
+    fn touching(&self) -> &[[ObstacleId; 2]] {
+        match self {
+            Before::Whole(p) => &p.touching,
+            Before::Moved { touching, .. } => touching,
+        }
+    }
+
+    /// Polygon `id` before the edit.
+    fn polygon<'a>(&'a self, now: &'a Planar, id: ObstacleId) -> Option<&'a Polygon> {
+        match self {
+            Before::Whole(p) => p.polygon(id),
+            Before::Moved { polygon, .. } if polygon.id == id => Some(polygon),
+            Before::Moved { .. } => now.polygon(id),
+        }
+    }
+
+    /// [`sub_plane`] of the scene before the edit.
+    fn sub_plane(&self, now: &Planar, ring: &BTreeSet<ObstacleId>) -> Planar {
+        match self {
+            Before::Whole(p) => sub_plane(p, ring),
+            Before::Moved { polygon, .. } => {
+                let mut polygons: Vec<Polygon> = now
+                    .polygons
+                    .iter()
+                    .filter(|p| ring.contains(&p.id))
+                    .cloned()
+                    .collect();
+                for p in &mut polygons {
+                    if p.id == polygon.id {
+                        *p = polygon.clone();
+                    }
+                }
+                let walls = now
+                    .walls
+                    .iter()
+                    .filter(|w| ring.contains(&w.id))
+                    .cloned()
+                    .collect();
+                Planar::new(now.bounds, polygons, walls, Vec::new())
+            }
+        }
+    }
+}
+
+/// The part of `plane` made of the obstacles in `ring` (same bounds, no touching pairs: the
+/// sampler does not use them).
+fn sub_plane(plane: &Planar, ring: &BTreeSet<ObstacleId>) -> Planar {
+    Planar::new(
+        plane.bounds,
+        plane
+            .polygons
+            .iter()
+            .filter(|p| ring.contains(&p.id))
+            .cloned()
+            .collect(),
+        plane
+            .walls
+            .iter()
+            .filter(|w| ring.contains(&w.id))
+            .cloned()
+            .collect(),
+        Vec::new(),
+    )
+}
+
 impl Tracked {
+    /// The vertices and constrained pieces of the boundaries of `affected`, from `sub` (the
+    /// scene around them) sampled again; `None` if a sample or piece is not in the
+    /// triangulation.
+    fn samples_of(
+        &self,
+        sub: &Planar,
+        walls: WallsMode,
+        h: f64,
+        affected: &BTreeSet<ObstacleId>,
+    ) -> Option<BoundarySamples> {
+        let old = sample(sub, walls, h);
+        let vertex: Vec<Option<u32>> = old
+            .points
+            .iter()
+            .map(|p| self.at.get(&key(p)).copied())
+            .collect();
+        let mut vertices = Vec::new();
+        for (i, owners) in old.owners.iter().enumerate() {
+            if owners.iter().any(|o| affected.contains(o)) {
+                vertices.push(vertex[i]?);
+            }
+        }
+        let mut pieces = Vec::new();
+        for s in &old.segments {
+            if s.owners.iter().any(|(o, _)| affected.contains(o)) {
+                let [a, b] = s.ends.map(|e| vertex[e as usize]);
+                let piece = (a?, b?);
+                if !self.pieces.contains_key(&piece) {
+                    return None;
+                }
+                pieces.push(piece);
+            }
+        }
+        vertices.sort_unstable();
+        vertices.dedup();
+        pieces.sort_unstable();
+        pieces.dedup();
+        Some((vertices, pieces))
+    }
+
+    /// The vertices and constrained pieces with an owner `in_scope` (all of them with
+    /// `all`), by scanning them all.
+    fn scan_samples(&self, all: bool, in_scope: impl Fn(ObstacleId) -> bool) -> BoundarySamples {
+        let vertices = (0..self.owners.len() as u32)
+            .filter(|&v| {
+                self.cdt.is_vertex(v)
+                    && (all || self.owners[v as usize].iter().any(|&o| in_scope(o)))
+            })
+            .collect();
+        let pieces = self
+            .pieces
+            .iter()
+            .filter(|(_, o)| all || o.iter().any(|&(id, _)| in_scope(id)))
+            .map(|(&k, _)| k)
+            .collect();
+        (vertices, pieces)
+    }
+
+    /// A live triangle slot with vertex `v`.
+    fn slot_at(&self, v: u32) -> Option<u32> {
+        let from = self
+            .pieces
+            .range((v, 0)..=(v, u32::MAX))
+            .next()
+            .map(|(&k, _)| k);
+        if let Some((a, b)) = from
+            && let Some((t, _)) = self.cdt.edge(a, b).or_else(|| self.cdt.edge(b, a))
+        {
+            return Some(t);
+        }
+        self.cdt
+            .triangles()
+            .find(|&t| self.cdt.triangle(t).is_some_and(|tv| tv.contains(&v)))
+    }
+
     /// Classifies the live triangles among `changed` as free or inside an obstacle. Changed
     /// triangles joined by unconstrained edges form groups inside one face of the constraint
     /// arrangement: a group is inside the obstacle on whose interior side one of its
@@ -502,14 +818,14 @@ impl Tracked {
         None
     }
 
-    /// The cover of the current triangulation: live triangles and vertices numbered in
-    /// ascending order, then regions, labels and portals as in a rebuild.
+    /// The cover of the current triangulation, numbered canonically, with regions, labels and
+    /// portals as in a rebuild; and the numbering.
     fn cover(
         &self,
         plane: &Planar,
         h: f64,
         started: std::time::Instant,
-    ) -> Result<JointCover, CoverError> {
+    ) -> Result<(JointCover, Numbering), CoverError> {
         let n_slots = self.cdt.slot_count();
         let mut cell_of_slot = vec![NONE; n_slots];
         let mut slots = Vec::new();
@@ -518,11 +834,13 @@ impl Tracked {
             slots.push(t);
         }
         let mut point_of_vertex = vec![NONE; self.cdt.point_count()];
+        let mut vertices = Vec::new();
         let mut points = Vec::new();
         let mut owners: Vec<&[ObstacleId]> = Vec::new();
         for v in 0..self.cdt.point_count() as u32 {
             if self.cdt.is_vertex(v) {
                 point_of_vertex[v as usize] = points.len() as u32;
+                vertices.push(v);
                 let p = self.cdt.point(v);
                 points.push([p[0], p[1], 0.0]);
                 owners.push(
@@ -553,15 +871,16 @@ impl Tracked {
             kind.push(self.kind[t as usize]);
         }
         let (owner_start, owner_ids) = CellMesh::pack_owners(&owners);
-        let mesh = crate::canonical::canonical_planar(CellMesh {
-            dim: 2,
-            points,
-            cells,
-            neighbors,
-            kind,
-            owner_start,
-            owner_ids,
-        });
+        let (mesh, point_order, cell_order) =
+            crate::canonical::canonical_planar_with_orders(CellMesh {
+                dim: 2,
+                points,
+                cells,
+                neighbors,
+                kind,
+                owner_start,
+                owner_ids,
+            });
         let stats = Stats {
             seconds: 0.0,
             points: mesh.points.len(),
@@ -582,7 +901,13 @@ impl Tracked {
             stats,
         );
         cover.stats.seconds = started.elapsed().as_secs_f64();
-        Ok(cover)
+        let numbering = Numbering::from_parts(
+            self.cdt.point_count(),
+            n_slots,
+            point_order.iter().map(|&i| vertices[i as usize]).collect(),
+            cell_order.iter().map(|&c| slots[c as usize]).collect(),
+        );
+        Ok((cover, numbering))
     }
 }
 

@@ -67,6 +67,57 @@ fn same(inc: &JointCover, fresh: &JointCover) -> Result<(), TestCaseError> {
     prop_assert_eq!(a.0.len(), b.0.len(), "region count");
     prop_assert_eq!(a.1, b.1, "portals");
     prop_assert_eq!(a.2, b.2);
+    identical(inc, fresh)
+}
+
+/// The update keeps the rebuild's canonical numbering, so everything is equal bit for bit:
+/// points, cells, neighbours, kinds, owners, the region of every cell, the portal of every
+/// face, every region and portal with its id, `S_W` and `G_A`.
+fn identical(inc: &JointCover, fresh: &JointCover) -> Result<(), TestCaseError> {
+    let (m, f) = (&inc.mesh, &fresh.mesh);
+    let bits =
+        |p: &[[f64; 3]]| -> Vec<[u64; 3]> { p.iter().map(|x| x.map(f64::to_bits)).collect() };
+    prop_assert!(bits(&m.points) == bits(&f.points), "points");
+    prop_assert!(m.cells == f.cells, "cells");
+    prop_assert!(m.neighbors == f.neighbors, "neighbours");
+    prop_assert!(m.kind == f.kind, "cell kinds");
+    prop_assert!(
+        m.owner_start == f.owner_start && m.owner_ids == f.owner_ids,
+        "owners"
+    );
+    prop_assert!(inc.region_of == fresh.region_of, "region of each cell");
+    prop_assert!(inc.face_portal == fresh.face_portal, "portal of each face");
+    prop_assert_eq!(inc.regions.len(), fresh.regions.len());
+    for (x, y) in inc.regions.iter().zip(&fresh.regions) {
+        let same = x.id == y.id
+            && x.label == y.label
+            && x.measure.to_bits() == y.measure.to_bits()
+            && x.centroid.map(f64::to_bits) == y.centroid.map(f64::to_bits)
+            && x.cells == y.cells
+            && x.contractible == y.contractible
+            && x.split == y.split
+            && x.hole == y.hole
+            && x.portals == y.portals;
+        prop_assert!(same, "region {:?} vs {:?}", x, y);
+    }
+    prop_assert_eq!(inc.portals.len(), fresh.portals.len());
+    for (x, y) in inc.portals.iter().zip(&fresh.portals) {
+        let same = x.id == y.id
+            && x.regions == y.regions
+            && x.faces == y.faces
+            && x.width.to_bits() == y.width.to_bits()
+            && x.centroid.map(f64::to_bits) == y.centroid.map(f64::to_bits);
+        prop_assert!(same, "portal {:?} vs {:?}", x, y);
+    }
+    prop_assert!(inc.complex == fresh.complex, "S_W");
+    prop_assert!(inc.obstacle_graph == fresh.obstacle_graph, "G_A");
+    // (Names differ: the generated scene files name obstacles by position.)
+    let ids = |c: &JointCover| c.obstacles.iter().map(|o| o.id).collect::<Vec<_>>();
+    prop_assert!(ids(inc) == ids(fresh), "obstacle ids");
+    prop_assert!(
+        inc.free_measure.to_bits() == fresh.free_measure.to_bits(),
+        "free measure"
+    );
     Ok(())
 }
 
@@ -179,6 +230,7 @@ fn a_small_move_touches_little() {
     };
     let fresh = decompose(&s.moved(7, [0.1, 0.05]).scene(), &options).unwrap();
     assert_eq!(describe(inc.cover()), describe(&fresh));
+    identical(inc.cover(), &fresh).unwrap();
     // Refused edits leave the cover alone.
     let before = describe(inc.cover());
     assert!(
@@ -195,4 +247,71 @@ fn a_small_move_touches_little() {
         matches!(inc.add_obstacle("o1", &[[0.1, 0.1], [0.5, 0.1], [0.5, 0.5]]), Err(UpdateError::Rejected(m)) if m.contains("already"))
     );
     assert_eq!(describe(inc.cover()), before);
+}
+
+#[path = "../benches/common/mod.rs"]
+mod generated;
+
+/// The scene file of a 2D geometry (walls split, the default).
+fn scene_json(plane: &finer_jointcover::scene::Planar) -> String {
+    let obstacles: Vec<String> = plane
+        .polygons
+        .iter()
+        .map(|p| {
+            let v: Vec<String> = p
+                .vertices
+                .iter()
+                .map(|q| format!("[{:?}, {:?}]", q[0], q[1]))
+                .collect();
+            format!(r#"{{"name": "{}", "polygon": [{}]}}"#, p.name, v.join(", "))
+        })
+        .collect();
+    let (lo, hi) = (plane.bounds.min, plane.bounds.max);
+    format!(
+        r#"{{"format": "finer-scene/1", "dim": 2, "bounds": {{"min": [{:?}, {:?}], "max": [{:?}, {:?}]}}, "obstacles": [{}]}}"#,
+        lo[0],
+        lo[1],
+        hi[0],
+        hi[1],
+        obstacles.join(", ")
+    )
+}
+
+/// One edit of an incremental cover.
+type EditFn = Box<dyn Fn(&mut IncrementalCover2) -> Result<(), UpdateError>>;
+
+/// On a scene of 100 polygons the edits' windows are a small part of the numbering (unlike
+/// the random scenes above): moves there and back, a move that changes the sample count,
+/// removing and adding, each compared with a rebuild bit for bit.
+#[test]
+fn edits_in_a_larger_scene_give_the_rebuilt_cover() {
+    let scene =
+        finer_jointcover::scene::Scene::from_json_str(&generated::polygons_2d(10), None).unwrap();
+    let mut inc = IncrementalCover2::new(&scene, &DecomposeOptions::default()).unwrap();
+    let options = DecomposeOptions {
+        resolution: Some(inc.resolution()),
+    };
+    let square = [[2.96, 2.96], [3.04, 2.96], [3.04, 3.04], [2.96, 3.04]];
+    let edits: Vec<EditFn> = vec![
+        Box::new(|c| c.move_obstacle(ObstacleId(45), [0.03, 0.02])),
+        Box::new(|c| c.move_obstacle(ObstacleId(45), [-0.03, -0.02])),
+        Box::new(|c| c.move_obstacle(ObstacleId(12), [0.05, -0.04])),
+        Box::new(|c| c.move_obstacle(ObstacleId(88), [-0.07, 0.06])),
+        Box::new(|c| c.remove_obstacle(ObstacleId(30))),
+        Box::new(move |c| c.add_obstacle("square", &square).map(|_| ())),
+        Box::new(|c| c.move_obstacle(ObstacleId(100), [0.01, 0.0])),
+    ];
+    for (k, e) in edits.iter().enumerate() {
+        e(&mut inc).unwrap_or_else(|err| panic!("edit {k}: {err}"));
+        let scene =
+            finer_jointcover::scene::Scene::from_json_str(&scene_json(inc.plane()), None).unwrap();
+        let fresh = decompose(&scene, &options).unwrap();
+        identical(inc.cover(), &fresh).unwrap_or_else(|err| panic!("after edit {k}: {err}"));
+        let total = fresh.mesh.cells.len();
+        assert!(
+            inc.last_update().triangles_changed * 10 < total,
+            "edit {k} changed {} of {total} triangles",
+            inc.last_update().triangles_changed
+        );
+    }
 }
