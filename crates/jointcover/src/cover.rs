@@ -143,6 +143,9 @@ pub struct JointCover {
     pub free_measure: f64,
     /// Build figures.
     pub stats: Stats,
+    /// Walk-only copy of `mesh`, `region_of` and `face_portal`, built by the first walk
+    /// (`crate::walk_index`). Code that edits those fields in place must reset it.
+    pub(crate) walk_index: std::sync::OnceLock<crate::walk_index::WalkIndex>,
 }
 
 impl JointCover {
@@ -220,6 +223,7 @@ pub(crate) fn assemble(
         bounds,
         free_measure,
         stats,
+        walk_index: std::sync::OnceLock::new(),
     }
 }
 

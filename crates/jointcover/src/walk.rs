@@ -6,12 +6,11 @@
 //! the segment's end strictly beyond them (an exact orientation test), and reports the regions,
 //! portals and obstacles it passes in order.
 
-use finer_triangulate::predicates::{orient2d, orient3d};
-
 use crate::cover::{JointCover, PortalId, RegionId};
 use crate::graph::Crossing;
 use crate::mesh::{CellKind, NONE};
 use crate::scene::ObstacleId;
+use crate::walk_index::{WalkIndex, prefetch};
 
 /// What lies at a point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -79,23 +78,11 @@ impl JointCover {
         }
     }
 
-    /// Signed orientation of point `p` relative to face `k` of cell `c`: positive on the cell's
-    /// side, negative beyond the face, zero on its plane. Exact.
-    #[inline]
-    fn side_of_face(&self, c: u32, k: usize, p: &[f64; 3]) -> f64 {
-        let v = &self.mesh.cells[c as usize];
-        let pt = |i: usize| &self.mesh.points[v[i] as usize];
-        if self.mesh.dim == 2 {
-            // Edge k of a counter-clockwise triangle runs from vertex k+1 to k+2.
-            let a = pt((k + 1) % 3);
-            let b = pt((k + 2) % 3);
-            orient2d(&[a[0], a[1]], &[b[0], b[1]], &[p[0], p[1]])
-        } else {
-            // Replacing vertex k by p keeps the orientation positive on the cell's side.
-            let mut q = [pt(0), pt(1), pt(2), pt(3)];
-            q[k] = p;
-            orient3d(q[0], q[1], q[2], q[3])
-        }
+    /// The walk-only copy of the mesh, built on first use.
+    fn walk_index(&self) -> &WalkIndex {
+        self.walk_index.get_or_init(|| {
+            WalkIndex::build(&self.mesh, &self.region_of, &self.face_portal, &self.bounds)
+        })
     }
 
     /// The cell containing point `p` (given in the scene's dimension), walking from cell `hint`
@@ -105,8 +92,9 @@ impl JointCover {
     /// The point is outside the workspace box or has the wrong number of coordinates.
     pub fn locate(&self, p: &[f64], hint: u32) -> Result<Location, WalkError> {
         let q = self.point3(p)?;
-        let cell = self.locate_cell(&q, hint);
-        Ok(self.location_of(cell))
+        let w = self.walk_index();
+        let record = self.locate_record(w, &q, hint);
+        Ok(self.location_of(w.mesh_cell[record as usize]))
     }
 
     fn location_of(&self, cell: u32) -> Location {
@@ -121,38 +109,33 @@ impl JointCover {
         }
     }
 
-    /// Remembering stochastic walk to the cell containing `q` (inside the box).
-    fn locate_cell(&self, q: &[f64; 3], hint: u32) -> u32 {
-        let n = self.mesh.cells.len() as u32;
-        let arity = self.mesh.arity();
-        let mut c = if hint < n { hint } else { 0 };
-        let mut came_from = NONE;
-        let mut rng = (q[0].to_bits() ^ q[1].to_bits().rotate_left(21) ^ q[2].to_bits()) as u32 | 1;
-        // The walk terminates with probability one; the bound only guards a broken mesh.
-        for _ in 0..4 * n as usize + 16 {
-            rng ^= rng << 13;
-            rng ^= rng >> 17;
-            rng ^= rng << 5;
-            let start = rng as usize % arity;
-            let mut moved = false;
-            for i in 0..arity {
-                let k = (start + i) % arity;
-                let nb = self.mesh.neighbors[c as usize][k];
-                if nb == NONE || nb == came_from {
-                    continue;
+    /// The record (in `w`) of the cell containing `q` (inside the box): the cell a remembering
+    /// stochastic walk from cell `hint` (cell 0 if out of range) ends in.
+    ///
+    /// When the jump grid offers a start closer to `q` than the hint, the walk starts there
+    /// instead; if it ends in a cell with `q` strictly inside, that is the one cell any walk
+    /// ends in. Otherwise (`q` on a face, edge or vertex, where the answer depends on the walk's
+    /// path) the walk from the hint decides, as it always did.
+    fn locate_record(&self, w: &WalkIndex, q: &[f64; 3], hint: u32) -> u32 {
+        let from = w.record[if (hint as usize) < w.record.len() {
+            hint as usize
+        } else {
+            0
+        }];
+        let jump = w.grid_start(q);
+        if jump != from {
+            let d2 = |r: u32| {
+                let v = &w.points[w.cells[r as usize].v[0] as usize];
+                (v[0] - q[0]).powi(2) + (v[1] - q[1]).powi(2) + (v[2] - q[2]).powi(2)
+            };
+            if d2(jump) < d2(from) {
+                let c = w.walk_to(q, jump);
+                if w.strictly_inside(c, q) {
+                    return c;
                 }
-                if self.side_of_face(c, k, q) < 0.0 {
-                    came_from = c;
-                    c = nb;
-                    moved = true;
-                    break;
-                }
-            }
-            if !moved {
-                return c;
             }
         }
-        c
+        w.walk_to(q, from)
     }
 
     /// Traces the segment from `p` to `q` (in the scene's dimension) through the cells,
@@ -172,29 +155,38 @@ impl JointCover {
     ) -> Result<TraceEnd, WalkError> {
         let p = self.point3(p)?;
         let q = self.point3(q)?;
-        let mut c = self.locate_cell(&p, hint);
-        self.push_cell(c, out);
-        let arity = self.mesh.arity();
+        let w = self.walk_index();
+        let mut c = self.locate_record(w, &p, hint);
+        self.push_cell(w.mesh_cell[c as usize], out);
+        let arity = w.dim + 1;
         let dir = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
         let mut steps = 1usize;
-        let limit = 4 * self.mesh.cells.len() + 16;
+        let limit = 4 * w.cells.len() + 16;
         let mut t_here = 0.0f64;
         let mut previous = NONE;
         loop {
+            let cell = &w.cells[c as usize];
+            // Every step enters a cell never read before: ask for the records of the cells
+            // it may enter next now, so that their loads overlap the orientation tests.
+            for &nb in &cell.nb {
+                if nb != previous {
+                    prefetch(&w.cells, nb);
+                }
+            }
             // Faces with q strictly beyond them; leave through the one the segment meets first.
             // The face just entered by is tried only if no other face qualifies (a degenerate
             // walk along a face plane), which saves a quarter of the orientation tests.
             let mut best: Option<(f64, usize)> = None;
             for pass in 0..2 {
                 for k in 0..arity {
-                    let nb = self.mesh.neighbors[c as usize][k];
+                    let nb = cell.nb[k];
                     if nb == NONE || (nb == previous) != (pass == 1) {
                         continue;
                     }
-                    if self.side_of_face(c, k, &q) >= 0.0 {
+                    if w.side_of_face(cell, k, &q) >= 0 {
                         continue;
                     }
-                    let t = self.crossing_parameter(c, k, &p, &dir).max(t_here);
+                    let t = w.crossing_parameter(cell, k, &p, &dir).max(t_here);
                     if best.is_none_or(|(bt, _)| t < bt) {
                         best = Some((t, k));
                     }
@@ -207,10 +199,11 @@ impl JointCover {
                 break;
             };
             t_here = t;
-            let nb = self.mesh.neighbors[c as usize][k];
-            let (rc, rn) = (self.region_of[c as usize], self.region_of[nb as usize]);
+            let nb = cell.nb[k];
+            let next = &w.cells[nb as usize];
+            let (rc, rn) = (cell.region, next.region);
             if rc != NONE && rn != NONE && rc != rn {
-                let portal = self.face_portal[c as usize][k];
+                let portal = cell.face_portal[k];
                 if portal != NONE {
                     out.push(WalkStep::Portal(Crossing {
                         portal: PortalId(portal),
@@ -220,10 +213,12 @@ impl JointCover {
                 out.push(WalkStep::Region(RegionId(rn)));
             } else if rn != NONE && rc != rn {
                 out.push(WalkStep::Region(RegionId(rn)));
-            } else if let CellKind::Obstacle(o) = self.mesh.kind[nb as usize]
-                && self.mesh.kind[c as usize] != CellKind::Obstacle(o)
-            {
-                out.push(WalkStep::Obstacle(o));
+            } else if rn == NONE {
+                // Only obstacle cells have no region.
+                let o = next.obstacle;
+                if o != NONE && cell.obstacle != o {
+                    out.push(WalkStep::Obstacle(ObstacleId(o)));
+                }
             }
             previous = c;
             c = nb;
@@ -232,6 +227,7 @@ impl JointCover {
                 break;
             }
         }
+        let c = w.mesh_cell[c as usize];
         Ok(TraceEnd { cell: c, steps })
     }
 
@@ -254,34 +250,6 @@ impl JointCover {
         };
         if out.last() != Some(&step) {
             out.push(step);
-        }
-    }
-
-    /// Where along `p + t * dir` the line meets the plane (line in 2D) of face `k` of cell `c`;
-    /// floating point, only used to order the faces a walk may leave by.
-    fn crossing_parameter(&self, c: u32, k: usize, p: &[f64; 3], dir: &[f64; 3]) -> f64 {
-        let (f, n) = self.mesh.face_array(c, k);
-        let a = self.mesh.points[f[0] as usize];
-        let b = self.mesh.points[f[1] as usize];
-        let normal = if n == 2 {
-            [-(b[1] - a[1]), b[0] - a[0], 0.0]
-        } else {
-            let cpt = self.mesh.points[f[2] as usize];
-            let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
-            let w = [cpt[0] - a[0], cpt[1] - a[1], cpt[2] - a[2]];
-            [
-                u[1] * w[2] - u[2] * w[1],
-                u[2] * w[0] - u[0] * w[2],
-                u[0] * w[1] - u[1] * w[0],
-            ]
-        };
-        let denom = normal[0] * dir[0] + normal[1] * dir[1] + normal[2] * dir[2];
-        let num = normal[0] * (a[0] - p[0]) + normal[1] * (a[1] - p[1]) + normal[2] * (a[2] - p[2]);
-        if denom == 0.0 {
-            f64::INFINITY
-        } else {
-            let t = num / denom;
-            if t.is_finite() { t } else { f64::INFINITY }
         }
     }
 }

@@ -1,0 +1,366 @@
+//! A walk-only copy of the cell mesh, laid out for [`JointCover::locate`] and
+//! [`JointCover::trace`].
+//!
+//! A walk step reads one cell: its corners' coordinates, its neighbours, its region or obstacle.
+//! In [`CellMesh`] those live in five arrays indexed by cell number, and cell numbers follow
+//! the triangulation's construction (insertion, refinement), so neighbouring cells are far
+//! apart in memory: on the 1,000-box benchmark a third of all neighbour links jump more than a
+//! million cells, and a step costs several cache misses. Here each cell is one 64-byte record (a cache line) holding everything a step reads but the corners' coordinates, and the records are sorted along a
+//! Hilbert curve through the cells' centroids, so the cells of a walk are mostly close in
+//! memory.
+//!
+//! The records keep each cell's vertex order, and walks over them make exactly the decisions
+//! the walks over [`CellMesh`] make (the same predicates on the same coordinates in the same
+//! order); cell numbers are translated back at the end. The index also holds a coarse *jump
+//! grid*: one cell near the centre of each grid box, so a point located from a far hint can be
+//! walked to from nearby (see [`WalkIndex::grid_start`]).
+//!
+//! [`JointCover::locate`]: crate::JointCover::locate
+//! [`JointCover::trace`]: crate::JointCover::trace
+
+use rayon::slice::ParallelSliceMut;
+
+use crate::mesh::{CellKind, CellMesh, NONE};
+
+/// One cell as a walk reads it: 64 bytes, one cache line.
+#[derive(Debug, Clone, Copy)]
+#[repr(C, align(64))]
+pub(crate) struct WalkCell {
+    /// Corners in the cell's vertex order, as indices into [`WalkIndex::points`] (2D: the
+    /// fourth is [`NONE`]).
+    pub(crate) v: [u32; 4],
+    /// Neighbour across the face opposite corner `k`, as a record index, or [`NONE`].
+    pub(crate) nb: [u32; 4],
+    /// Portal of the face opposite corner `k` (as [`crate::JointCover::face_portal`]).
+    pub(crate) face_portal: [u32; 4],
+    /// The cell's region, or [`NONE`] for an obstacle cell.
+    pub(crate) region: u32,
+    /// The obstacle the cell is inside, or [`NONE`] for a free cell.
+    pub(crate) obstacle: u32,
+}
+
+/// Boxes per axis and the cell started from in each (see the module documentation).
+#[derive(Debug, Clone)]
+pub(crate) struct JumpGrid {
+    lo: [f64; 3],
+    /// Boxes per unit length, per axis.
+    scale: [f64; 3],
+    dims: [usize; 3],
+    /// Record index of a cell near each box's centre, x fastest.
+    start: Vec<u32>,
+}
+
+/// The walk-only mesh (see the module documentation).
+#[derive(Debug, Clone)]
+pub(crate) struct WalkIndex {
+    /// 2 or 3.
+    pub(crate) dim: usize,
+    /// Cells in Hilbert order of their centroids.
+    pub(crate) cells: Vec<WalkCell>,
+    /// Vertex coordinates, numbered in order of first use by [`Self::cells`].
+    pub(crate) points: Vec<[f64; 3]>,
+    /// Cell number in [`CellMesh`] of each record.
+    pub(crate) mesh_cell: Vec<u32>,
+    /// Record index of each [`CellMesh`] cell.
+    pub(crate) record: Vec<u32>,
+    grid: JumpGrid,
+}
+
+/// Bits per axis of the Hilbert keys.
+const HILBERT_BITS: u32 = 16;
+
+/// Position of the integer point `x` (each coordinate below `2^HILBERT_BITS`) along the 3D
+/// Hilbert curve (Skilling, "Programming the Hilbert curve", 2004).
+fn hilbert_key(mut x: [u32; 3]) -> u64 {
+    let m = 1u32 << (HILBERT_BITS - 1);
+    let mut q = m;
+    while q > 1 {
+        let p = q - 1;
+        for i in 0..3 {
+            if x[i] & q != 0 {
+                x[0] ^= p;
+            } else {
+                let t = (x[0] ^ x[i]) & p;
+                x[0] ^= t;
+                x[i] ^= t;
+            }
+        }
+        q >>= 1;
+    }
+    for i in 1..3 {
+        x[i] ^= x[i - 1];
+    }
+    let mut t = 0;
+    let mut q = m;
+    while q > 1 {
+        if x[2] & q != 0 {
+            t ^= q - 1;
+        }
+        q >>= 1;
+    }
+    for v in &mut x {
+        *v ^= t;
+    }
+    let mut key = 0u64;
+    for j in (0..HILBERT_BITS).rev() {
+        for v in &x {
+            key = (key << 1) | u64::from((v >> j) & 1);
+        }
+    }
+    key
+}
+
+/// Asks the memory system for record `r` without waiting for it (a no-op off x86-64).
+#[inline(always)]
+pub(crate) fn prefetch(cells: &[WalkCell], r: u32) {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(cell) = cells.get(r as usize) {
+        safe_arch::prefetch_t0(cell);
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (cells, r);
+}
+
+impl WalkIndex {
+    /// Builds the index of `mesh` with its cells' regions and face portals, inside `bounds`.
+    pub(crate) fn build(
+        mesh: &CellMesh,
+        region_of: &[u32],
+        face_portal: &[[u32; 4]],
+        bounds: &([f64; 3], [f64; 3]),
+    ) -> WalkIndex {
+        let n = mesh.cells.len();
+        let (lo, hi) = *bounds;
+        let cells_per_unit = ((1u64 << HILBERT_BITS) - 1) as f64;
+        let quantize = |x: f64, k: usize| -> u32 {
+            let extent = hi[k] - lo[k];
+            if extent > 0.0 {
+                (((x - lo[k]) / extent).clamp(0.0, 1.0) * cells_per_unit) as u32
+            } else {
+                0
+            }
+        };
+        let mut keyed: Vec<(u64, u32)> = (0..n as u32)
+            .map(|c| {
+                let g = mesh.centroid(c);
+                let key = hilbert_key([quantize(g[0], 0), quantize(g[1], 1), quantize(g[2], 2)]);
+                (key, c)
+            })
+            .collect();
+        keyed.par_sort_unstable();
+        let mesh_cell: Vec<u32> = keyed.into_iter().map(|(_, c)| c).collect();
+        let mut record = vec![NONE; n];
+        for (r, &c) in mesh_cell.iter().enumerate() {
+            record[c as usize] = r as u32;
+        }
+        let arity = mesh.arity();
+        let mut vertex = vec![NONE; mesh.points.len()];
+        let mut points = Vec::with_capacity(mesh.points.len());
+        let cells = mesh_cell
+            .iter()
+            .map(|&c| {
+                let mut v = [NONE; 4];
+                let mut nb = [NONE; 4];
+                for k in 0..arity {
+                    let m = mesh.cells[c as usize][k] as usize;
+                    if vertex[m] == NONE {
+                        vertex[m] = points.len() as u32;
+                        points.push(mesh.points[m]);
+                    }
+                    v[k] = vertex[m];
+                    let m = mesh.neighbors[c as usize][k];
+                    nb[k] = if m == NONE { NONE } else { record[m as usize] };
+                }
+                WalkCell {
+                    v,
+                    nb,
+                    face_portal: face_portal[c as usize],
+                    region: region_of[c as usize],
+                    obstacle: match mesh.kind[c as usize] {
+                        CellKind::Free => NONE,
+                        CellKind::Obstacle(o) => o.0,
+                    },
+                }
+            })
+            .collect();
+        let mut index = WalkIndex {
+            dim: mesh.dim,
+            cells,
+            points,
+            mesh_cell,
+            record,
+            grid: JumpGrid {
+                lo,
+                scale: [0.0; 3],
+                dims: [1; 3],
+                start: Vec::new(),
+            },
+        };
+        index.grid = index.jump_grid(bounds);
+        index
+    }
+
+    /// About one grid box per 32 cells, boxes as close to cubes as the workspace allows, each
+    /// started from the cell a walk from the previous box's cell finds at its centre.
+    fn jump_grid(&self, bounds: &([f64; 3], [f64; 3])) -> JumpGrid {
+        let (lo, hi) = *bounds;
+        let extent: Vec<f64> = (0..self.dim).map(|k| (hi[k] - lo[k]).max(0.0)).collect();
+        let volume: f64 = extent.iter().product();
+        let boxes = (self.cells.len() / 32).max(1) as f64;
+        let side = if volume > 0.0 {
+            (volume / boxes).powf(1.0 / self.dim as f64)
+        } else {
+            0.0
+        };
+        let mut dims = [1usize; 3];
+        let mut scale = [0.0; 3];
+        for k in 0..self.dim {
+            if side > 0.0 && extent[k] > 0.0 {
+                dims[k] = ((extent[k] / side).round() as usize).clamp(1, 1024);
+                scale[k] = dims[k] as f64 / extent[k];
+            }
+        }
+        let mut start = Vec::with_capacity(dims[0] * dims[1] * dims[2]);
+        let mut at = 0u32;
+        for iz in 0..dims[2] {
+            for iy in 0..dims[1] {
+                for ix in 0..dims[0] {
+                    let centre = |k: usize, i: usize| {
+                        if scale[k] > 0.0 {
+                            lo[k] + (i as f64 + 0.5) / scale[k]
+                        } else {
+                            lo[k]
+                        }
+                    };
+                    let q = [centre(0, ix), centre(1, iy), centre(2, iz)];
+                    if !self.cells.is_empty() {
+                        at = self.walk_to(&q, at);
+                    }
+                    start.push(at);
+                }
+            }
+        }
+        JumpGrid {
+            lo,
+            scale,
+            dims,
+            start,
+        }
+    }
+
+    /// The record of the grid box holding `q` (clamped into the grid).
+    #[inline]
+    pub(crate) fn grid_start(&self, q: &[f64; 3]) -> u32 {
+        let g = &self.grid;
+        let mut i = [0usize; 3];
+        for k in 0..3 {
+            let x = ((q[k] - g.lo[k]) * g.scale[k]).max(0.0) as usize;
+            i[k] = x.min(g.dims[k] - 1);
+        }
+        g.start
+            .get(i[0] + g.dims[0] * (i[1] + g.dims[1] * i[2]))
+            .copied()
+            .unwrap_or(0)
+    }
+
+    /// Sign of the orientation of point `q` relative to face `k` of `cell`: positive on the
+    /// cell's side, negative beyond the face, zero on its plane. Exact.
+    #[inline(always)]
+    pub(crate) fn side_of_face(&self, cell: &WalkCell, k: usize, q: &[f64; 3]) -> i8 {
+        use finer_triangulate::predicates::{orient2d, orient3d_sign, sign};
+        let p = |i: usize| &self.points[cell.v[i] as usize];
+        if self.dim == 2 {
+            // Edge k of a counter-clockwise triangle runs from vertex k+1 to k+2.
+            let a = p((k + 1) % 3);
+            let b = p((k + 2) % 3);
+            sign(orient2d(&[a[0], a[1]], &[b[0], b[1]], &[q[0], q[1]]))
+        } else {
+            // Replacing vertex k by q keeps the orientation positive on the cell's side.
+            let mut v = [p(0), p(1), p(2), p(3)];
+            v[k] = q;
+            orient3d_sign(v[0], v[1], v[2], v[3])
+        }
+    }
+
+    /// Whether `q` is strictly inside record `c` (on no face's plane).
+    pub(crate) fn strictly_inside(&self, c: u32, q: &[f64; 3]) -> bool {
+        let cell = &self.cells[c as usize];
+        (0..=self.dim).all(|k| self.side_of_face(cell, k, q) > 0)
+    }
+
+    /// Remembering stochastic walk from record `from` to the record containing `q`.
+    pub(crate) fn walk_to(&self, q: &[f64; 3], from: u32) -> u32 {
+        let n = self.cells.len() as u32;
+        let arity = self.dim + 1;
+        let mut c = if from < n { from } else { 0 };
+        let mut came_from = NONE;
+        let mut rng = (q[0].to_bits() ^ q[1].to_bits().rotate_left(21) ^ q[2].to_bits()) as u32 | 1;
+        // The walk terminates with probability one; the bound only guards a broken mesh.
+        for _ in 0..4 * n as usize + 16 {
+            rng ^= rng << 13;
+            rng ^= rng >> 17;
+            rng ^= rng << 5;
+            let start = rng as usize % arity;
+            let cell = &self.cells[c as usize];
+            let mut moved = false;
+            for i in 0..arity {
+                let k = (start + i) % arity;
+                let nb = cell.nb[k];
+                if nb == NONE || nb == came_from {
+                    continue;
+                }
+                if self.side_of_face(cell, k, q) < 0 {
+                    came_from = c;
+                    c = nb;
+                    moved = true;
+                    break;
+                }
+            }
+            if !moved {
+                return c;
+            }
+        }
+        c
+    }
+
+    /// Where along `p + t * dir` the line meets the plane (line in 2D) of face `k` of `cell`;
+    /// floating point, only used to order the faces a walk may leave by.
+    #[inline(always)]
+    pub(crate) fn crossing_parameter(
+        &self,
+        cell: &WalkCell,
+        k: usize,
+        p: &[f64; 3],
+        dir: &[f64; 3],
+    ) -> f64 {
+        let mut f = [&self.points[cell.v[0] as usize]; 3];
+        let mut m = 0;
+        for j in 0..=self.dim {
+            if j != k {
+                f[m] = &self.points[cell.v[j] as usize];
+                m += 1;
+            }
+        }
+        let (a, b) = (f[0], f[1]);
+        let normal = if self.dim == 2 {
+            [-(b[1] - a[1]), b[0] - a[0], 0.0]
+        } else {
+            let c = f[2];
+            let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+            let w = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
+            [
+                u[1] * w[2] - u[2] * w[1],
+                u[2] * w[0] - u[0] * w[2],
+                u[0] * w[1] - u[1] * w[0],
+            ]
+        };
+        let denom = normal[0] * dir[0] + normal[1] * dir[1] + normal[2] * dir[2];
+        let num = normal[0] * (a[0] - p[0]) + normal[1] * (a[1] - p[1]) + normal[2] * (a[2] - p[2]);
+        if denom == 0.0 {
+            f64::INFINITY
+        } else {
+            let t = num / denom;
+            if t.is_finite() { t } else { f64::INFINITY }
+        }
+    }
+}
