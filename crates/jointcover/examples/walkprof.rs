@@ -57,6 +57,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let only = args.get(3).map_or("", |s| s.as_str());
     let text = match which {
         "2d" => common::polygons_2d(100),
+        "3d2" => common::boxes_3d(2),
+        "3d4" => common::boxes_3d(4),
         _ => common::boxes_3d(10),
     };
     let scene = finer_jointcover::scene::Scene::from_json_str(&text, None)?;
@@ -88,6 +90,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         assert_eq!(out, reference);
         hint = end.cell;
         ref_hint = ref_end;
+    }
+    if std::env::var("WALK_HIST").is_ok() {
+        let mut hist = [0usize; 5];
+        let mut hint = 0;
+        for w in points.windows(2) {
+            hint = walk_reference::candidate_histogram(&cover, &w[0], &w[1], hint, &mut hist);
+        }
+        println!("candidate exit faces per step: {hist:?}");
     }
     // Rounds alternate between the two walks, so that both see the same machine load.
     let mut trace_cpu = [0.0f64; 2];

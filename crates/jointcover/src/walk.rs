@@ -81,7 +81,13 @@ impl JointCover {
     /// The walk-only copy of the mesh, built on first use.
     fn walk_index(&self) -> &WalkIndex {
         self.walk_index.get_or_init(|| {
-            WalkIndex::build(&self.mesh, &self.region_of, &self.face_portal, &self.bounds)
+            WalkIndex::build(
+                &self.mesh,
+                &self.region_of,
+                &self.face_portal,
+                &self.portals,
+                &self.bounds,
+            )
         })
     }
 
@@ -125,7 +131,7 @@ impl JointCover {
         let jump = w.grid_start(q);
         if jump != from {
             let d2 = |r: u32| {
-                let v = &w.points[w.cells[r as usize].v[0] as usize];
+                let v = &w.cells[r as usize].p[0];
                 (v[0] - q[0]).powi(2) + (v[1] - q[1]).powi(2) + (v[2] - q[2]).powi(2)
             };
             if d2(jump) < d2(from) {
@@ -176,6 +182,7 @@ impl JointCover {
             // Faces with q strictly beyond them; leave through the one the segment meets first.
             // The face just entered by is tried only if no other face qualifies (a degenerate
             // walk along a face plane), which saves a quarter of the orientation tests.
+            let signs = w.face_signs(cell, &q);
             let mut best: Option<(f64, usize)> = None;
             for pass in 0..2 {
                 for k in 0..arity {
@@ -183,7 +190,7 @@ impl JointCover {
                     if nb == NONE || (nb == previous) != (pass == 1) {
                         continue;
                     }
-                    if w.side_of_face(cell, k, &q) >= 0 {
+                    if signs[k] >= 0 {
                         continue;
                     }
                     let t = w.crossing_parameter(cell, k, &p, &dir).max(t_here);
@@ -203,11 +210,11 @@ impl JointCover {
             let next = &w.cells[nb as usize];
             let (rc, rn) = (cell.region, next.region);
             if rc != NONE && rn != NONE && rc != rn {
-                let portal = cell.face_portal[k];
+                let portal = w.face_portal[c as usize][k];
                 if portal != NONE {
                     out.push(WalkStep::Portal(Crossing {
                         portal: PortalId(portal),
-                        forward: self.portals[portal as usize].regions[0] == RegionId(rc),
+                        forward: cell.forward & (1 << k) != 0,
                     }));
                 }
                 out.push(WalkStep::Region(RegionId(rn)));

@@ -18,25 +18,86 @@
 //! [`JointCover::locate`]: crate::JointCover::locate
 //! [`JointCover::trace`]: crate::JointCover::trace
 
+use rayon::iter::{IntoParallelIterator, IntoParallelRefIterator, ParallelIterator};
 use rayon::slice::ParallelSliceMut;
 
+use finer_triangulate::predicates::{orient2d, orient3d, sign};
+
+use crate::cover::{Portal, RegionId};
 use crate::mesh::{CellKind, CellMesh, NONE};
 
-/// One cell as a walk reads it: 64 bytes, one cache line.
+/// One cell as a walk reads it: 128 bytes, a pair of cache lines.
 #[derive(Debug, Clone, Copy)]
-#[repr(C, align(64))]
+#[repr(C, align(128))]
 pub(crate) struct WalkCell {
-    /// Corners in the cell's vertex order, as indices into [`WalkIndex::points`] (2D: the
-    /// fourth is [`NONE`]).
-    pub(crate) v: [u32; 4],
+    /// Corner coordinates in the cell's vertex order (2D: the fourth is zero).
+    pub(crate) p: [[f64; 3]; 4],
     /// Neighbour across the face opposite corner `k`, as a record index, or [`NONE`].
     pub(crate) nb: [u32; 4],
-    /// Portal of the face opposite corner `k` (as [`crate::JointCover::face_portal`]).
-    pub(crate) face_portal: [u32; 4],
     /// The cell's region, or [`NONE`] for an obstacle cell.
     pub(crate) region: u32,
     /// The obstacle the cell is inside, or [`NONE`] for a free cell.
     pub(crate) obstacle: u32,
+    /// Bit `k` is set when the face opposite corner `k` is on a portal that a walk leaving
+    /// the cell through it crosses forward (from the portal's first region).
+    pub(crate) forward: u8,
+}
+
+/// Rounding-error bound factor of the orientation determinants below, `64 u` with
+/// `u = 2^-53` (the bound of `finer_triangulate`'s semi-static orient3d filter, derived there:
+/// a degree-3 expression of coordinate differences with at most 5 roundings after them).
+const ORIENT_BOUND: f64 = 64.0 / 9_007_199_254_740_992.0;
+/// Below this the error bound might have underflowed: decide exactly.
+const ORIENT_TINY: f64 = 1e-250;
+
+/// Signs of `orient3d` of the tetrahedron `p` with `q` in place of each corner in turn.
+///
+/// With `u_i = p_i - q`, replacing corner `k` by `q` and moving `q` to the front gives
+/// `orient3d = ± det[u_a, u_b, u_c]` over the other three corners, and the four determinants
+/// share two cross products: `u_1·(u_2×u_3)`, `-u_0·(u_2×u_3)`, `u_3·(u_0×u_1)`,
+/// `-u_2·(u_0×u_1)`. Each has the form the semi-static filter bounds (Meyer and Pion's FPG,
+/// as in `finer_triangulate`'s `filter3`): its rounding error is below
+/// `64 u · Mx · My · Mz` with `M` the largest absolute difference per axis (taken here over
+/// all four `u_i`, which only widens the bound). A determinant within the bound is decided by
+/// the exact predicate on the original points.
+#[inline(always)]
+fn face_signs_3d(p: &[[f64; 3]; 4], q: &[f64; 3]) -> [i8; 4] {
+    let u = p.map(|x| [x[0] - q[0], x[1] - q[1], x[2] - q[2]]);
+    let cross = |a: &[f64; 3], b: &[f64; 3]| {
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    };
+    let dot = |a: &[f64; 3], b: &[f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let c23 = cross(&u[2], &u[3]);
+    let c01 = cross(&u[0], &u[1]);
+    let det = [
+        dot(&u[1], &c23),
+        -dot(&u[0], &c23),
+        dot(&u[3], &c01),
+        -dot(&u[2], &c01),
+    ];
+    let m = |k: usize| {
+        let a = u[0][k].abs().max(u[1][k].abs());
+        let b = u[2][k].abs().max(u[3][k].abs());
+        a.max(b)
+    };
+    let eps = ORIENT_BOUND * m(0) * m(1) * m(2);
+    let mut s = [0i8; 4];
+    for k in 0..4 {
+        s[k] = if eps > ORIENT_TINY && det[k] > eps {
+            1
+        } else if eps > ORIENT_TINY && det[k] < -eps {
+            -1
+        } else {
+            let mut v = [&p[0], &p[1], &p[2], &p[3]];
+            v[k] = q;
+            sign(orient3d(v[0], v[1], v[2], v[3]))
+        };
+    }
+    s
 }
 
 /// Boxes per axis and the cell started from in each (see the module documentation).
@@ -57,12 +118,12 @@ pub(crate) struct WalkIndex {
     pub(crate) dim: usize,
     /// Cells in Hilbert order of their centroids.
     pub(crate) cells: Vec<WalkCell>,
-    /// Vertex coordinates, numbered in order of first use by [`Self::cells`].
-    pub(crate) points: Vec<[f64; 3]>,
     /// Cell number in [`CellMesh`] of each record.
     pub(crate) mesh_cell: Vec<u32>,
     /// Record index of each [`CellMesh`] cell.
     pub(crate) record: Vec<u32>,
+    /// Portal of each face of each record (as [`crate::JointCover::face_portal`]).
+    pub(crate) face_portal: Vec<[u32; 4]>,
     grid: JumpGrid,
 }
 
@@ -116,6 +177,7 @@ pub(crate) fn prefetch(cells: &[WalkCell], r: u32) {
     #[cfg(target_arch = "x86_64")]
     if let Some(cell) = cells.get(r as usize) {
         safe_arch::prefetch_t0(cell);
+        safe_arch::prefetch_t0(&cell.nb);
     }
     #[cfg(not(target_arch = "x86_64"))]
     let _ = (cells, r);
@@ -127,6 +189,7 @@ impl WalkIndex {
         mesh: &CellMesh,
         region_of: &[u32],
         face_portal: &[[u32; 4]],
+        portals: &[Portal],
         bounds: &([f64; 3], [f64; 3]),
     ) -> WalkIndex {
         let n = mesh.cells.len();
@@ -141,6 +204,7 @@ impl WalkIndex {
             }
         };
         let mut keyed: Vec<(u64, u32)> = (0..n as u32)
+            .into_par_iter()
             .map(|c| {
                 let g = mesh.centroid(c);
                 let key = hilbert_key([quantize(g[0], 0), quantize(g[1], 1), quantize(g[2], 2)]);
@@ -154,28 +218,31 @@ impl WalkIndex {
             record[c as usize] = r as u32;
         }
         let arity = mesh.arity();
-        let mut vertex = vec![NONE; mesh.points.len()];
-        let mut points = Vec::with_capacity(mesh.points.len());
         let cells = mesh_cell
-            .iter()
+            .par_iter()
             .map(|&c| {
-                let mut v = [NONE; 4];
+                let mut p = [[0.0; 3]; 4];
                 let mut nb = [NONE; 4];
                 for k in 0..arity {
-                    let m = mesh.cells[c as usize][k] as usize;
-                    if vertex[m] == NONE {
-                        vertex[m] = points.len() as u32;
-                        points.push(mesh.points[m]);
-                    }
-                    v[k] = vertex[m];
+                    p[k] = mesh.points[mesh.cells[c as usize][k] as usize];
                     let m = mesh.neighbors[c as usize][k];
                     nb[k] = if m == NONE { NONE } else { record[m as usize] };
                 }
+                let region = region_of[c as usize];
+                let mut forward = 0u8;
+                for (k, &portal) in face_portal[c as usize].iter().enumerate() {
+                    if portals
+                        .get(portal as usize)
+                        .is_some_and(|x| x.regions[0] == RegionId(region))
+                    {
+                        forward |= 1 << k;
+                    }
+                }
                 WalkCell {
-                    v,
+                    p,
                     nb,
-                    face_portal: face_portal[c as usize],
-                    region: region_of[c as usize],
+                    forward,
+                    region,
                     obstacle: match mesh.kind[c as usize] {
                         CellKind::Free => NONE,
                         CellKind::Obstacle(o) => o.0,
@@ -183,12 +250,16 @@ impl WalkIndex {
                 }
             })
             .collect();
+        let face_portal = mesh_cell
+            .par_iter()
+            .map(|&c| face_portal[c as usize])
+            .collect();
         let mut index = WalkIndex {
             dim: mesh.dim,
             cells,
-            points,
             mesh_cell,
             record,
+            face_portal,
             grid: JumpGrid {
                 lo,
                 scale: [0.0; 3],
@@ -263,29 +334,30 @@ impl WalkIndex {
             .unwrap_or(0)
     }
 
-    /// Sign of the orientation of point `q` relative to face `k` of `cell`: positive on the
-    /// cell's side, negative beyond the face, zero on its plane. Exact.
+    /// Signs of the orientation of point `q` relative to each face of `cell`: positive on the
+    /// cell's side, negative beyond the face, zero on its plane (2D: the fourth is 1). Exact:
+    /// the signs of [`orient2d`] and [`orient3d`] with `q` in place of the face's opposite
+    /// corner, as the walks over [`CellMesh`] computed them one face at a time.
     #[inline(always)]
-    pub(crate) fn side_of_face(&self, cell: &WalkCell, k: usize, q: &[f64; 3]) -> i8 {
-        use finer_triangulate::predicates::{orient2d, orient3d_sign, sign};
-        let p = |i: usize| &self.points[cell.v[i] as usize];
+    pub(crate) fn face_signs(&self, cell: &WalkCell, q: &[f64; 3]) -> [i8; 4] {
+        let p = &cell.p;
         if self.dim == 2 {
             // Edge k of a counter-clockwise triangle runs from vertex k+1 to k+2.
-            let a = p((k + 1) % 3);
-            let b = p((k + 2) % 3);
-            sign(orient2d(&[a[0], a[1]], &[b[0], b[1]], &[q[0], q[1]]))
+            let side = |k: usize| {
+                let a = &p[(k + 1) % 3];
+                let b = &p[(k + 2) % 3];
+                sign(orient2d(&[a[0], a[1]], &[b[0], b[1]], &[q[0], q[1]]))
+            };
+            [side(0), side(1), side(2), 1]
         } else {
-            // Replacing vertex k by q keeps the orientation positive on the cell's side.
-            let mut v = [p(0), p(1), p(2), p(3)];
-            v[k] = q;
-            orient3d_sign(v[0], v[1], v[2], v[3])
+            face_signs_3d(p, q)
         }
     }
 
     /// Whether `q` is strictly inside record `c` (on no face's plane).
     pub(crate) fn strictly_inside(&self, c: u32, q: &[f64; 3]) -> bool {
-        let cell = &self.cells[c as usize];
-        (0..=self.dim).all(|k| self.side_of_face(cell, k, q) > 0)
+        let s = self.face_signs(&self.cells[c as usize], q);
+        s[..=self.dim].iter().all(|&x| x > 0)
     }
 
     /// Remembering stochastic walk from record `from` to the record containing `q`.
@@ -302,6 +374,7 @@ impl WalkIndex {
             rng ^= rng << 5;
             let start = rng as usize % arity;
             let cell = &self.cells[c as usize];
+            let signs = self.face_signs(cell, q);
             let mut moved = false;
             for i in 0..arity {
                 let k = (start + i) % arity;
@@ -309,7 +382,7 @@ impl WalkIndex {
                 if nb == NONE || nb == came_from {
                     continue;
                 }
-                if self.side_of_face(cell, k, q) < 0 {
+                if signs[k] < 0 {
                     came_from = c;
                     c = nb;
                     moved = true;
@@ -333,11 +406,11 @@ impl WalkIndex {
         p: &[f64; 3],
         dir: &[f64; 3],
     ) -> f64 {
-        let mut f = [&self.points[cell.v[0] as usize]; 3];
+        let mut f = [&cell.p[0]; 3];
         let mut m = 0;
         for j in 0..=self.dim {
             if j != k {
-                f[m] = &self.points[cell.v[j] as usize];
+                f[m] = &cell.p[j];
                 m += 1;
             }
         }

@@ -172,3 +172,36 @@ pub fn trace_into(
     }
     (c, steps)
 }
+
+/// Histogram of the number of candidate exit faces per step (development statistics).
+pub fn candidate_histogram(cover: &JointCover, p: &[f64], q: &[f64], hint: u32, hist: &mut [usize; 5]) -> u32 {
+    let mut c = locate_cell(cover, p, hint);
+    let p = point3(cover, p);
+    let q = point3(cover, q);
+    let dir = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
+    let mut previous = NONE;
+    let mut t_here = 0.0f64;
+    loop {
+        let mut best: Option<(f64, usize)> = None;
+        let mut n = 0;
+        for k in 0..cover.mesh.arity() {
+            let nb = cover.mesh.neighbors[c as usize][k];
+            if nb == NONE || nb == previous {
+                continue;
+            }
+            if side_of_face(cover, c, k, &q) >= 0.0 {
+                continue;
+            }
+            n += 1;
+            let t = crossing_parameter(cover, c, k, &p, &dir).max(t_here);
+            if best.is_none_or(|(bt, _)| t < bt) {
+                best = Some((t, k));
+            }
+        }
+        hist[n] += 1;
+        let Some((t, k)) = best else { return c };
+        t_here = t;
+        previous = c;
+        c = cover.mesh.neighbors[c as usize][k];
+    }
+}
