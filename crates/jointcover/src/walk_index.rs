@@ -18,7 +18,9 @@
 //! [`JointCover::locate`]: crate::JointCover::locate
 //! [`JointCover::trace`]: crate::JointCover::trace
 
-use rayon::iter::{IntoParallelIterator, IntoParallelRefIterator, ParallelIterator};
+use rayon::iter::{
+    IndexedParallelIterator, IntoParallelIterator, IntoParallelRefIterator, ParallelIterator,
+};
 use rayon::slice::ParallelSliceMut;
 
 use finer_triangulate::predicates::{orient2d, orient3d, sign};
@@ -26,14 +28,17 @@ use finer_triangulate::predicates::{orient2d, orient3d, sign};
 use crate::cover::{Portal, RegionId};
 use crate::mesh::{CellKind, CellMesh, NONE};
 
-/// One cell as a walk reads it: 128 bytes, a pair of cache lines.
+/// One cell as a walk reads it: 64 bytes, one cache line.
 #[derive(Debug, Clone, Copy)]
-#[repr(C, align(128))]
+#[repr(C, align(64))]
 pub(crate) struct WalkCell {
-    /// Corner coordinates in the cell's vertex order (2D: the fourth is zero).
-    pub(crate) p: [[f64; 3]; 4],
+    /// Corners in the cell's vertex order, as indices into [`WalkIndex::points`] (2D: the
+    /// fourth repeats the third).
+    pub(crate) v: [u32; 4],
     /// Neighbour across the face opposite corner `k`, as a record index, or [`NONE`].
     pub(crate) nb: [u32; 4],
+    /// Portal of the face opposite corner `k` (as [`crate::JointCover::face_portal`]).
+    pub(crate) face_portal: [u32; 4],
     /// The cell's region, or [`NONE`] for an obstacle cell.
     pub(crate) region: u32,
     /// The obstacle the cell is inside, or [`NONE`] for a free cell.
@@ -122,8 +127,8 @@ pub(crate) struct WalkIndex {
     pub(crate) mesh_cell: Vec<u32>,
     /// Record index of each [`CellMesh`] cell.
     pub(crate) record: Vec<u32>,
-    /// Portal of each face of each record (as [`crate::JointCover::face_portal`]).
-    pub(crate) face_portal: Vec<[u32; 4]>,
+    /// Vertex coordinates, numbered in order of first use by [`Self::cells`].
+    pub(crate) points: Vec<[f64; 3]>,
     grid: JumpGrid,
 }
 
@@ -177,7 +182,6 @@ pub(crate) fn prefetch(cells: &[WalkCell], r: u32) {
     #[cfg(target_arch = "x86_64")]
     if let Some(cell) = cells.get(r as usize) {
         safe_arch::prefetch_t0(cell);
-        safe_arch::prefetch_t0(&cell.nb);
     }
     #[cfg(not(target_arch = "x86_64"))]
     let _ = (cells, r);
@@ -218,13 +222,32 @@ impl WalkIndex {
             record[c as usize] = r as u32;
         }
         let arity = mesh.arity();
+        let mut vertex = vec![NONE; mesh.points.len()];
+        let mut points = Vec::with_capacity(mesh.points.len());
+        let corners: Vec<[u32; 4]> = mesh_cell
+            .iter()
+            .map(|&c| {
+                let mut v = [0; 4];
+                for k in 0..arity {
+                    let m = mesh.cells[c as usize][k] as usize;
+                    if vertex[m] == NONE {
+                        vertex[m] = points.len() as u32;
+                        points.push(mesh.points[m]);
+                    }
+                    v[k] = vertex[m];
+                }
+                if arity == 3 {
+                    v[3] = v[2];
+                }
+                v
+            })
+            .collect();
         let cells = mesh_cell
             .par_iter()
-            .map(|&c| {
-                let mut p = [[0.0; 3]; 4];
+            .zip(corners.par_iter())
+            .map(|(&c, &v)| {
                 let mut nb = [NONE; 4];
                 for k in 0..arity {
-                    p[k] = mesh.points[mesh.cells[c as usize][k] as usize];
                     let m = mesh.neighbors[c as usize][k];
                     nb[k] = if m == NONE { NONE } else { record[m as usize] };
                 }
@@ -239,8 +262,9 @@ impl WalkIndex {
                     }
                 }
                 WalkCell {
-                    p,
+                    v,
                     nb,
+                    face_portal: face_portal[c as usize],
                     forward,
                     region,
                     obstacle: match mesh.kind[c as usize] {
@@ -250,16 +274,12 @@ impl WalkIndex {
                 }
             })
             .collect();
-        let face_portal = mesh_cell
-            .par_iter()
-            .map(|&c| face_portal[c as usize])
-            .collect();
         let mut index = WalkIndex {
             dim: mesh.dim,
             cells,
             mesh_cell,
             record,
-            face_portal,
+            points,
             grid: JumpGrid {
                 lo,
                 scale: [0.0; 3],
@@ -271,13 +291,14 @@ impl WalkIndex {
         index
     }
 
-    /// About one grid box per 32 cells, boxes as close to cubes as the workspace allows, each
-    /// started from the cell a walk from the previous box's cell finds at its centre.
+    /// About one grid box per 128 cells, boxes as close to cubes as the workspace allows, each
+    /// started from the cell a walk from the previous box's cell finds at its centre (boxes
+    /// visited back and forth, so each walk is one box long).
     fn jump_grid(&self, bounds: &([f64; 3], [f64; 3])) -> JumpGrid {
         let (lo, hi) = *bounds;
         let extent: Vec<f64> = (0..self.dim).map(|k| (hi[k] - lo[k]).max(0.0)).collect();
         let volume: f64 = extent.iter().product();
-        let boxes = (self.cells.len() / 32).max(1) as f64;
+        let boxes = (self.cells.len() / 128).max(1) as f64;
         let side = if volume > 0.0 {
             (volume / boxes).powf(1.0 / self.dim as f64)
         } else {
@@ -291,23 +312,29 @@ impl WalkIndex {
                 scale[k] = dims[k] as f64 / extent[k];
             }
         }
-        let mut start = Vec::with_capacity(dims[0] * dims[1] * dims[2]);
+        let centre = |k: usize, i: usize| {
+            if scale[k] > 0.0 {
+                lo[k] + (i as f64 + 0.5) / scale[k]
+            } else {
+                lo[k]
+            }
+        };
+        let mut start = vec![0u32; dims[0] * dims[1] * dims[2]];
         let mut at = 0u32;
         for iz in 0..dims[2] {
-            for iy in 0..dims[1] {
-                for ix in 0..dims[0] {
-                    let centre = |k: usize, i: usize| {
-                        if scale[k] > 0.0 {
-                            lo[k] + (i as f64 + 0.5) / scale[k]
-                        } else {
-                            lo[k]
-                        }
+            for j in 0..dims[1] {
+                let iy = if iz % 2 == 0 { j } else { dims[1] - 1 - j };
+                for i in 0..dims[0] {
+                    let ix = if (iz * dims[1] + j) % 2 == 0 {
+                        i
+                    } else {
+                        dims[0] - 1 - i
                     };
                     let q = [centre(0, ix), centre(1, iy), centre(2, iz)];
                     if !self.cells.is_empty() {
                         at = self.walk_to(&q, at);
                     }
-                    start.push(at);
+                    start[ix + dims[0] * (iy + dims[1] * iz)] = at;
                 }
             }
         }
@@ -340,7 +367,7 @@ impl WalkIndex {
     /// corner, as the walks over [`CellMesh`] computed them one face at a time.
     #[inline(always)]
     pub(crate) fn face_signs(&self, cell: &WalkCell, q: &[f64; 3]) -> [i8; 4] {
-        let p = &cell.p;
+        let p = &self.corners(cell);
         if self.dim == 2 {
             // Edge k of a counter-clockwise triangle runs from vertex k+1 to k+2.
             let side = |k: usize| {
@@ -352,6 +379,12 @@ impl WalkIndex {
         } else {
             face_signs_3d(p, q)
         }
+    }
+
+    /// The corners' coordinates of `cell`.
+    #[inline(always)]
+    pub(crate) fn corners(&self, cell: &WalkCell) -> [[f64; 3]; 4] {
+        cell.v.map(|i| self.points[i as usize])
     }
 
     /// Whether `q` is strictly inside record `c` (on no face's plane).
@@ -401,16 +434,16 @@ impl WalkIndex {
     #[inline(always)]
     pub(crate) fn crossing_parameter(
         &self,
-        cell: &WalkCell,
+        corners: &[[f64; 3]; 4],
         k: usize,
         p: &[f64; 3],
         dir: &[f64; 3],
     ) -> f64 {
-        let mut f = [&cell.p[0]; 3];
+        let mut f = [&corners[0]; 3];
         let mut m = 0;
         for j in 0..=self.dim {
             if j != k {
-                f[m] = &cell.p[j];
+                f[m] = &corners[j];
                 m += 1;
             }
         }

@@ -96,14 +96,6 @@ pub fn orient3d(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3]) -> f64 {
     -robust::orient3d(c3(a), c3(b), c3(c), c3(d))
 }
 
-/// The exact sign of [`orient3d`] (-1, 0 or 1), decided in a few floating-point operations for
-/// all but nearly flat tetrahedra by the semi-static filter of `filter3` (which falls back to
-/// exact arithmetic): for hot loops that need only the sign, such as walks through a mesh.
-#[inline]
-pub fn orient3d_sign(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3]) -> i8 {
-    crate::filter3::orient3d_sign(a, b, c, d)
-}
-
 /// Exact-sign in-circle test: positive when `d` lies inside the circle through the
 /// counter-clockwise triangle `a, b, c`, negative outside, zero on it.
 #[inline]

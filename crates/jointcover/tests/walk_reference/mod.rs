@@ -174,7 +174,13 @@ pub fn trace_into(
 }
 
 /// Histogram of the number of candidate exit faces per step (development statistics).
-pub fn candidate_histogram(cover: &JointCover, p: &[f64], q: &[f64], hint: u32, hist: &mut [usize; 5]) -> u32 {
+pub fn candidate_histogram(
+    cover: &JointCover,
+    p: &[f64],
+    q: &[f64],
+    hint: u32,
+    hist: &mut [usize; 5],
+) -> u32 {
     let mut c = locate_cell(cover, p, hint);
     let p = point3(cover, p);
     let q = point3(cover, q);
