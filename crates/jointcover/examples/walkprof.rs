@@ -91,14 +91,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         hint = end.cell;
         ref_hint = ref_end;
     }
-    if std::env::var("WALK_HIST").is_ok() {
-        let mut hist = [0usize; 5];
-        let mut hint = 0;
-        for w in points.windows(2) {
-            hint = walk_reference::candidate_histogram(&cover, &w[0], &w[1], hint, &mut hist);
-        }
-        println!("candidate exit faces per step: {hist:?}");
-    }
     // Rounds alternate between the two walks, so that both see the same machine load.
     let mut trace_cpu = [0.0f64; 2];
     let mut trace_wall = [0.0f64; 2];

@@ -470,3 +470,98 @@ impl WalkIndex {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Lcg(u64);
+
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    fn expected(p: &[[f64; 3]; 4], q: &[f64; 3]) -> [i8; 4] {
+        std::array::from_fn(|k| {
+            let mut v = [&p[0], &p[1], &p[2], &p[3]];
+            v[k] = q;
+            sign(orient3d(v[0], v[1], v[2], v[3]))
+        })
+    }
+
+    /// The shared-cross-product signs equal the exact predicate's, on random tetrahedra and
+    /// on degenerate ones: integer grids (many exact zeros), `q` at a corner, on an edge's
+    /// line or in a face's plane, and nearly flat tetrahedra.
+    #[test]
+    fn face_signs_3d_are_the_exact_orientations() {
+        let mut rng = Lcg(3);
+        for i in 0..20_000 {
+            let mut r = |scale: f64| {
+                let x = rng.next();
+                if i % 3 == 0 {
+                    (x * 4.0).floor()
+                } else {
+                    x * scale
+                }
+            };
+            let mut p: [[f64; 3]; 4] = std::array::from_fn(|_| [r(1.0), r(1.0), r(1.0)]);
+            if i % 7 == 0 {
+                // Nearly flat: the fourth corner just off the plane of the others.
+                let t = [r(1.0), r(1.0)];
+                for k in 0..3 {
+                    p[3][k] = p[0][k] + t[0] * (p[1][k] - p[0][k]) + t[1] * (p[2][k] - p[0][k]);
+                }
+                p[3][2] += 1e-17;
+            }
+            let mut q = [r(1.0), r(1.0), r(1.0)];
+            match i % 5 {
+                1 => q = p[i % 4],
+                2 => {
+                    for k in 0..3 {
+                        q[k] = p[0][k] + 0.5 * (p[1][k] - p[0][k]);
+                    }
+                }
+                3 => {
+                    for k in 0..3 {
+                        q[k] = p[1][k] + (p[2][k] - p[1][k]) + (p[3][k] - p[1][k]);
+                    }
+                }
+                _ => {}
+            }
+            assert_eq!(face_signs_3d(&p, &q), expected(&p, &q), "{p:?} {q:?}");
+        }
+    }
+
+    #[test]
+    fn hilbert_keys_are_distinct_for_distinct_points() {
+        let mut seen = std::collections::BTreeSet::new();
+        for x in 0..8 {
+            for y in 0..8 {
+                for z in 0..8 {
+                    assert!(seen.insert(hilbert_key([x, y, z])));
+                }
+            }
+        }
+        // Consecutive keys of the 8³ corner cube are face neighbours (a Hilbert curve).
+        let mut by_key: Vec<(u64, [u32; 3])> = Vec::new();
+        for x in 0..8u32 {
+            for y in 0..8u32 {
+                for z in 0..8u32 {
+                    by_key.push((hilbert_key([x, y, z]), [x, y, z]));
+                }
+            }
+        }
+        by_key.sort_unstable();
+        assert_eq!(by_key.len(), 512);
+        for w in by_key.windows(2) {
+            let d: u32 = (0..3).map(|k| w[0].1[k].abs_diff(w[1].1[k])).sum();
+            assert_eq!(d, 1, "{:?} then {:?}", w[0], w[1]);
+        }
+    }
+}
