@@ -143,8 +143,8 @@ pub struct JointCover {
     pub free_measure: f64,
     /// Build figures.
     pub stats: Stats,
-    /// Walk-only copy of `mesh`, `region_of` and `face_portal`, built by the first walk
-    /// (`crate::walk_index`). Code that edits those fields in place must reset it.
+    /// Walk-only copy of `mesh`, `region_of`, `face_portal` and the portals' directions, built
+    /// by the first walk (`crate::walk_index`). Code that edits those in place must reset it.
     pub(crate) walk_index: std::sync::OnceLock<crate::walk_index::WalkIndex>,
 }
 

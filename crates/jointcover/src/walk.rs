@@ -5,6 +5,11 @@
 //! cell to cell, leaving each cell through the face the segment crosses first among those with
 //! the segment's end strictly beyond them (an exact orientation test), and reports the regions,
 //! portals and obstacles it passes in order.
+//!
+//! The walks run over a walk-only copy of the mesh laid out for them (`crate::walk_index`),
+//! built by the first walk; they make the decisions the straightforward walks over
+//! [`crate::mesh::CellMesh`] make, which the differential tests check
+//! (`tests/walk_differential.rs`, against `tests/walk_reference`).
 
 use crate::cover::{JointCover, PortalId, RegionId};
 use crate::graph::Crossing;

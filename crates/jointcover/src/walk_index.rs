@@ -5,15 +5,25 @@
 //! In [`CellMesh`] those live in five arrays indexed by cell number, and cell numbers follow
 //! the triangulation's construction (insertion, refinement), so neighbouring cells are far
 //! apart in memory: on the 1,000-box benchmark a third of all neighbour links jump more than a
-//! million cells, and a step costs several cache misses. Here each cell is one 64-byte record (a cache line) holding everything a step reads but the corners' coordinates, and the records are sorted along a
-//! Hilbert curve through the cells' centroids, so the cells of a walk are mostly close in
-//! memory.
+//! million cells, and a step costs several cache misses. Here each cell is one 64-byte record
+//! (one cache line: corners as indices into a copy of the points numbered in order of first
+//! use, neighbours, face portals, region, obstacle, portal directions), and the records are
+//! sorted along a Hilbert curve through the cells' centroids, so the cells of a walk are
+//! mostly close in memory. A walk asks for the records of the cells it may enter next before
+//! deciding where to go ([`prefetch`]), so the unavoidable miss of entering a cell never seen
+//! before overlaps the orientation tests.
 //!
 //! The records keep each cell's vertex order, and walks over them make exactly the decisions
-//! the walks over [`CellMesh`] make (the same predicates on the same coordinates in the same
-//! order); cell numbers are translated back at the end. The index also holds a coarse *jump
-//! grid*: one cell near the centre of each grid box, so a point located from a far hint can be
-//! walked to from nearby (see [`WalkIndex::grid_start`]).
+//! the walks over [`CellMesh`] made: the same exact orientation signs (computed four at a time
+//! by [`face_signs_3d`], with the exact predicate deciding whatever its filter cannot), the same
+//! floating-point crossing parameters in the same face order. Cell numbers are translated back
+//! at the end. The index also holds a coarse *jump grid*: one cell near the centre of each grid
+//! box, so a point located from a far hint can be walked to from nearby (see
+//! [`WalkIndex::grid_start`] and `JointCover::locate_record`).
+//!
+//! The index is built by the first walk of a cover (about 2.5 s for the 5.5M tetrahedra of the
+//! 1,000-box benchmark on the 2-core sandbox, against 10 s for the decomposition) and takes
+//! 64 bytes per cell, 24 per vertex and 8 per cell of translation tables.
 //!
 //! [`JointCover::locate`]: crate::JointCover::locate
 //! [`JointCover::trace`]: crate::JointCover::trace
