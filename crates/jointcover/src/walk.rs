@@ -136,7 +136,7 @@ impl JointCover {
         let jump = w.grid_start(q);
         if jump != from {
             let d2 = |r: u32| {
-                let v = &w.points[w.cells[r as usize].v[0] as usize];
+                let v = &w.cells[r as usize].p[0];
                 (v[0] - q[0]).powi(2) + (v[1] - q[1]).powi(2) + (v[2] - q[2]).powi(2)
             };
             if d2(jump) < d2(from) {
@@ -187,25 +187,30 @@ impl JointCover {
             // Faces with q strictly beyond them; leave through the one the segment meets first.
             // The face just entered by is tried only if no other face qualifies (a degenerate
             // walk along a face plane), which saves a quarter of the orientation tests.
-            let corners = w.corners(cell);
             let signs = w.face_signs(cell, &q);
             let mut best: Option<(f64, usize)> = None;
-            for pass in 0..2 {
+            for k in 0..arity {
+                let nb = cell.nb[k];
+                if nb == NONE || nb == previous || signs[k] >= 0 {
+                    continue;
+                }
+                let t = w.crossing_parameter(cell, k, &p, &dir).max(t_here);
+                if best.is_none_or(|(bt, _)| t < bt) {
+                    best = Some((t, k));
+                }
+            }
+            if best.is_none() && previous != NONE {
+                // The face just entered by, tried only if no other face qualifies (a
+                // degenerate walk along a face plane).
                 for k in 0..arity {
                     let nb = cell.nb[k];
-                    if nb == NONE || (nb == previous) != (pass == 1) {
+                    if nb == NONE || nb != previous || signs[k] >= 0 {
                         continue;
                     }
-                    if signs[k] >= 0 {
-                        continue;
-                    }
-                    let t = w.crossing_parameter(&corners, k, &p, &dir).max(t_here);
+                    let t = w.crossing_parameter(cell, k, &p, &dir).max(t_here);
                     if best.is_none_or(|(bt, _)| t < bt) {
                         best = Some((t, k));
                     }
-                }
-                if best.is_some() || previous == NONE {
-                    break;
                 }
             }
             let Some((t, k)) = best else {
@@ -216,7 +221,7 @@ impl JointCover {
             let next = &w.cells[nb as usize];
             let (rc, rn) = (cell.region, next.region);
             if rc != NONE && rn != NONE && rc != rn {
-                let portal = cell.face_portal[k];
+                let portal = w.face_portal[c as usize][k];
                 if portal != NONE {
                     out.push(WalkStep::Portal(Crossing {
                         portal: PortalId(portal),

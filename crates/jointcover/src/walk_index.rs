@@ -5,13 +5,13 @@
 //! In [`CellMesh`] those live in five arrays indexed by cell number, and cell numbers follow
 //! the triangulation's construction (insertion, refinement), so neighbouring cells are far
 //! apart in memory: on the 1,000-box benchmark a third of all neighbour links jump more than a
-//! million cells, and a step costs several cache misses. Here each cell is one 64-byte record
-//! (one cache line: corners as indices into a copy of the points numbered in order of first
-//! use, neighbours, face portals, region, obstacle, portal directions), and the records are
-//! sorted along a Hilbert curve through the cells' centroids, so the cells of a walk are
-//! mostly close in memory. A walk asks for the records of the cells it may enter next before
-//! deciding where to go ([`prefetch`]), so the unavoidable miss of entering a cell never seen
-//! before overlaps the orientation tests.
+//! million cells, and a step costs several cache misses. Here each cell is one 128-byte record
+//! (a pair of cache lines: corner coordinates, neighbours, region, obstacle, portal
+//! directions; face portals, read only where a walk changes region, lie beside), and the
+//! records are sorted along a Hilbert curve through the cells' centroids, so the cells of a
+//! walk are mostly close in memory. A walk asks for the records of the cells it may enter
+//! next before deciding where to go ([`prefetch`]), so the unavoidable miss of entering a
+//! cell never seen before overlaps the orientation tests.
 //!
 //! The records keep each cell's vertex order, and walks over them make exactly the decisions
 //! the walks over [`CellMesh`] made: the same exact orientation signs (computed four at a time
@@ -23,14 +23,14 @@
 //!
 //! The index is built by the first walk of a cover (about 2.5 s for the 5.5M tetrahedra of the
 //! 1,000-box benchmark on the 2-core sandbox, against 10 s for the decomposition) and takes
-//! 64 bytes per cell, 24 per vertex and 8 per cell of translation tables.
+//! 128 bytes per cell, 16 more for the face portals and 8 for translation tables (about
+//! 840 MB there). Records of 64 bytes with corners as indices into a copy of the points (half
+//! the memory) measured about 8 % slower on that benchmark.
 //!
 //! [`JointCover::locate`]: crate::JointCover::locate
 //! [`JointCover::trace`]: crate::JointCover::trace
 
-use rayon::iter::{
-    IndexedParallelIterator, IntoParallelIterator, IntoParallelRefIterator, ParallelIterator,
-};
+use rayon::iter::{IntoParallelIterator, IntoParallelRefIterator, ParallelIterator};
 use rayon::slice::ParallelSliceMut;
 
 use finer_triangulate::predicates::{orient2d, orient3d, sign};
@@ -38,17 +38,14 @@ use finer_triangulate::predicates::{orient2d, orient3d, sign};
 use crate::cover::{Portal, RegionId};
 use crate::mesh::{CellKind, CellMesh, NONE};
 
-/// One cell as a walk reads it: 64 bytes, one cache line.
+/// One cell as a walk reads it: 128 bytes, a pair of cache lines.
 #[derive(Debug, Clone, Copy)]
-#[repr(C, align(64))]
+#[repr(C, align(128))]
 pub(crate) struct WalkCell {
-    /// Corners in the cell's vertex order, as indices into [`WalkIndex::points`] (2D: the
-    /// fourth repeats the third).
-    pub(crate) v: [u32; 4],
+    /// Corner coordinates in the cell's vertex order (2D: the fourth is zero).
+    pub(crate) p: [[f64; 3]; 4],
     /// Neighbour across the face opposite corner `k`, as a record index, or [`NONE`].
     pub(crate) nb: [u32; 4],
-    /// Portal of the face opposite corner `k` (as [`crate::JointCover::face_portal`]).
-    pub(crate) face_portal: [u32; 4],
     /// The cell's region, or [`NONE`] for an obstacle cell.
     pub(crate) region: u32,
     /// The obstacle the cell is inside, or [`NONE`] for a free cell.
@@ -137,8 +134,8 @@ pub(crate) struct WalkIndex {
     pub(crate) mesh_cell: Vec<u32>,
     /// Record index of each [`CellMesh`] cell.
     pub(crate) record: Vec<u32>,
-    /// Vertex coordinates, numbered in order of first use by [`Self::cells`].
-    pub(crate) points: Vec<[f64; 3]>,
+    /// Portal of each face of each record (as [`crate::JointCover::face_portal`]).
+    pub(crate) face_portal: Vec<[u32; 4]>,
     grid: JumpGrid,
 }
 
@@ -192,6 +189,7 @@ pub(crate) fn prefetch(cells: &[WalkCell], r: u32) {
     #[cfg(target_arch = "x86_64")]
     if let Some(cell) = cells.get(r as usize) {
         safe_arch::prefetch_t0(cell);
+        safe_arch::prefetch_t0(&cell.nb);
     }
     #[cfg(not(target_arch = "x86_64"))]
     let _ = (cells, r);
@@ -232,32 +230,13 @@ impl WalkIndex {
             record[c as usize] = r as u32;
         }
         let arity = mesh.arity();
-        let mut vertex = vec![NONE; mesh.points.len()];
-        let mut points = Vec::with_capacity(mesh.points.len());
-        let corners: Vec<[u32; 4]> = mesh_cell
-            .iter()
-            .map(|&c| {
-                let mut v = [0; 4];
-                for k in 0..arity {
-                    let m = mesh.cells[c as usize][k] as usize;
-                    if vertex[m] == NONE {
-                        vertex[m] = points.len() as u32;
-                        points.push(mesh.points[m]);
-                    }
-                    v[k] = vertex[m];
-                }
-                if arity == 3 {
-                    v[3] = v[2];
-                }
-                v
-            })
-            .collect();
         let cells = mesh_cell
             .par_iter()
-            .zip(corners.par_iter())
-            .map(|(&c, &v)| {
+            .map(|&c| {
+                let mut p = [[0.0; 3]; 4];
                 let mut nb = [NONE; 4];
                 for k in 0..arity {
+                    p[k] = mesh.points[mesh.cells[c as usize][k] as usize];
                     let m = mesh.neighbors[c as usize][k];
                     nb[k] = if m == NONE { NONE } else { record[m as usize] };
                 }
@@ -272,9 +251,8 @@ impl WalkIndex {
                     }
                 }
                 WalkCell {
-                    v,
+                    p,
                     nb,
-                    face_portal: face_portal[c as usize],
                     forward,
                     region,
                     obstacle: match mesh.kind[c as usize] {
@@ -284,12 +262,16 @@ impl WalkIndex {
                 }
             })
             .collect();
+        let face_portal = mesh_cell
+            .par_iter()
+            .map(|&c| face_portal[c as usize])
+            .collect();
         let mut index = WalkIndex {
             dim: mesh.dim,
             cells,
             mesh_cell,
             record,
-            points,
+            face_portal,
             grid: JumpGrid {
                 lo,
                 scale: [0.0; 3],
@@ -377,7 +359,7 @@ impl WalkIndex {
     /// corner, as the walks over [`CellMesh`] computed them one face at a time.
     #[inline(always)]
     pub(crate) fn face_signs(&self, cell: &WalkCell, q: &[f64; 3]) -> [i8; 4] {
-        let p = &self.corners(cell);
+        let p = &cell.p;
         if self.dim == 2 {
             // Edge k of a counter-clockwise triangle runs from vertex k+1 to k+2.
             let side = |k: usize| {
@@ -389,12 +371,6 @@ impl WalkIndex {
         } else {
             face_signs_3d(p, q)
         }
-    }
-
-    /// The corners' coordinates of `cell`.
-    #[inline(always)]
-    pub(crate) fn corners(&self, cell: &WalkCell) -> [[f64; 3]; 4] {
-        cell.v.map(|i| self.points[i as usize])
     }
 
     /// Whether `q` is strictly inside record `c` (on no face's plane).
@@ -444,16 +420,16 @@ impl WalkIndex {
     #[inline(always)]
     pub(crate) fn crossing_parameter(
         &self,
-        corners: &[[f64; 3]; 4],
+        cell: &WalkCell,
         k: usize,
         p: &[f64; 3],
         dir: &[f64; 3],
     ) -> f64 {
-        let mut f = [&corners[0]; 3];
+        let mut f = [&cell.p[0]; 3];
         let mut m = 0;
         for j in 0..=self.dim {
             if j != k {
-                f[m] = &corners[j];
+                f[m] = &cell.p[j];
                 m += 1;
             }
         }
