@@ -301,12 +301,28 @@ fn edits_in_a_larger_scene_give_the_rebuilt_cover() {
         Box::new(move |c| c.add_obstacle("square", &square).map(|_| ())),
         Box::new(|c| c.move_obstacle(ObstacleId(100), [0.01, 0.0])),
     ];
+    // Segments across the scene, walked before and after every edit (so the walks' cached
+    // index must follow the edits).
+    let segments: Vec<([f64; 2], [f64; 2])> = (0..40)
+        .map(|i| {
+            let t = i as f64 / 40.0;
+            ([0.05 + 9.0 * t, 0.05], [9.9 - 9.0 * t, 9.9 * t + 0.05])
+        })
+        .collect();
+    let walks = |c: &finer_jointcover::JointCover| -> Vec<_> {
+        segments
+            .iter()
+            .map(|(p, q)| c.trace(p, q, 0).map_err(|e| e.to_string()))
+            .collect()
+    };
     for (k, e) in edits.iter().enumerate() {
+        let _ = walks(inc.cover());
         e(&mut inc).unwrap_or_else(|err| panic!("edit {k}: {err}"));
         let scene =
             finer_jointcover::scene::Scene::from_json_str(&scene_json(inc.plane()), None).unwrap();
         let fresh = decompose(&scene, &options).unwrap();
         identical(inc.cover(), &fresh).unwrap_or_else(|err| panic!("after edit {k}: {err}"));
+        assert_eq!(walks(inc.cover()), walks(&fresh), "walks after edit {k}");
         let total = fresh.mesh.cells.len();
         assert!(
             inc.last_update().triangles_changed * 10 < total,
