@@ -433,7 +433,10 @@ impl Mesh3 {
 
     /// Appends `count` free slots (for the parallel phase to hand out; see [`crate::par3`]).
     pub(crate) fn grow_dead(&mut self, count: usize) {
-        self.tets.resize_with(self.tets.len() + count, Tet::dead);
+        use rayon::prelude::*;
+        // In parallel: for large counts most of the time goes to first touching the pages.
+        self.tets
+            .par_extend(rayon::iter::repeat_n(Tet::dead(), count).with_min_len(1 << 16));
     }
 
     /// Takes the free-slot list (for the parallel phase).
@@ -697,7 +700,8 @@ impl Mesh3 {
             cavity.push(t);
             let tet = &self.tets[t as usize];
             let tv = tet.v();
-            for (k, nbp) in tet.n().into_iter().enumerate() {
+            let n = tet.n();
+            for (k, nbp) in n.into_iter().enumerate() {
                 let nb = nbp >> 2;
                 let m = marks[nb as usize];
                 if m == IN {

@@ -120,7 +120,8 @@ fn hilbert_2d_bits(mut x: u32, mut y: u32) -> u64 {
 }
 
 /// Position on the 3D Hilbert curve of order 21 of the cell `c` (Skilling's transpose method,
-/// "Programming the Hilbert curve", 2004).
+/// "Programming the Hilbert curve", 2004), without data-dependent branches (they would be
+/// mispredicted about half the time).
 fn hilbert_3d(mut c: [u32; 3]) -> u64 {
     const BITS: u32 = 21;
     let m: u32 = 1 << (BITS - 1);
@@ -129,13 +130,12 @@ fn hilbert_3d(mut c: [u32; 3]) -> u64 {
     while q > 1 {
         let p = q - 1;
         for i in 0..3 {
-            if c[i] & q != 0 {
-                c[0] ^= p;
-            } else {
-                let t = (c[0] ^ c[i]) & p;
-                c[0] ^= t;
-                c[i] ^= t;
-            }
+            // All ones when bit q of c[i] is set: then invert the low bits of c[0], else
+            // exchange them between c[0] and c[i].
+            let set = 0u32.wrapping_sub(u32::from(c[i] & q != 0));
+            let t = (c[0] ^ c[i]) & p & !set;
+            c[0] ^= (p & set) | t;
+            c[i] ^= t;
         }
         q >>= 1;
     }
@@ -146,22 +146,26 @@ fn hilbert_3d(mut c: [u32; 3]) -> u64 {
     let mut t = 0;
     let mut q = m;
     while q > 1 {
-        if c[2] & q != 0 {
-            t ^= q - 1;
-        }
+        t ^= (q - 1) & 0u32.wrapping_sub(u32::from(c[2] & q != 0));
         q >>= 1;
     }
     for v in &mut c {
         *v ^= t;
     }
-    // Interleave the transposed bits, most significant first.
-    let mut key: u64 = 0;
-    for b in (0..BITS).rev() {
-        for v in &c {
-            key = (key << 1) | u64::from((v >> b) & 1);
-        }
-    }
-    key
+    // Interleave the transposed bits, most significant first: bit b of c[0], c[1], c[2] goes
+    // to bits 3b + 2, 3b + 1, 3b.
+    (spread_3(c[0]) << 2) | (spread_3(c[1]) << 1) | spread_3(c[2])
+}
+
+/// The low 21 bits of `x` moved to every third bit (bit `b` to bit `3b`).
+fn spread_3(x: u32) -> u64 {
+    let mut x = u64::from(x) & 0x1f_ffff;
+    x = (x | (x << 32)) & 0x001f_0000_0000_ffff;
+    x = (x | (x << 16)) & 0x001f_0000_ff00_00ff;
+    x = (x | (x << 8)) & 0x100f_00f0_0f00_f00f;
+    x = (x | (x << 4)) & 0x10c3_0c30_c30c_30c3;
+    x = (x | (x << 2)) & 0x1249_2492_4924_9249;
+    x
 }
 
 fn quantizer(lo: f64, hi: f64, levels: f64) -> impl Fn(f64) -> u32 {

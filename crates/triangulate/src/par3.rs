@@ -62,6 +62,8 @@ struct SideWorker<'a> {
     scratch: CavityScratch,
     /// Slots this worker freed, reused first.
     free: Vec<u32>,
+    /// Scratch: the slots of the tetrahedra an insertion creates.
+    ids: Vec<u32>,
     /// Fresh slots reserved for this worker.
     fresh: Range<u32>,
     /// A live finite tetrahedron of this side to start the next walk from, or [`NONE`].
@@ -132,7 +134,8 @@ impl SideWorker<'_> {
         }
         let extra = needed - reused;
         let from_free = extra.min(self.free.len());
-        let mut ids = Vec::with_capacity(needed);
+        let mut ids = std::mem::take(&mut self.ids);
+        ids.clear();
         ids.extend_from_slice(&cavity[..reused]);
         ids.extend(self.free.drain(self.free.len() - from_free..));
         ids.extend(self.fresh.by_ref().take(extra - from_free));
@@ -148,6 +151,7 @@ impl SideWorker<'_> {
         if let Some(&t) = ids.iter().find(|&&t| mesh.tets[t as usize].vk(3) != GHOST) {
             self.last = t;
         }
+        self.ids = ids;
         Some(Inserted::New)
     }
 }
@@ -279,6 +283,7 @@ fn insert_on_two_threads(
             sides,
             scratch,
             free,
+            ids: Vec::new(),
             fresh: fresh[side as usize].clone(),
             last: starts[side as usize],
             rng: 0x9e37_79b9 ^ u32::from(side),

@@ -134,13 +134,13 @@ pub(crate) fn build_mesh(points: &[[f64; 3]]) -> Result<Built, Error> {
 pub(crate) fn build_mesh_with(points: &[[f64; 3]], parallel_round: usize) -> Result<Built, Error> {
     crate::check_points(points)?;
     let (order, keys) = insertion_order_3d_with_keys(points);
-    let sorted: Vec<[f64; 3]> = order.iter().map(|&i| points[i as usize]).collect();
+    let sorted: Vec<[f64; 3]> = order.par_iter().map(|&i| points[i as usize]).collect();
     let [a, b, c, d] = initial_tetrahedron(points, &sorted)?;
     let mut representative: Vec<u32> = (0..points.len() as u32).collect();
     let mut mesh = Mesh3::new(sorted, a, b, c, d);
     mesh.set_track_vertices(false);
     // Keys in insertion order: each round's are sorted.
-    let keys: Vec<u64> = order.iter().map(|&i| keys[i as usize]).collect();
+    let keys: Vec<u64> = order.par_iter().map(|&i| keys[i as usize]).collect();
     let skip = [a, b, c, d];
     for round in brio_rounds(order.len()) {
         let duplicates = if round.len() >= parallel_round {
@@ -285,12 +285,36 @@ impl Triangulation3 {
             })
             .collect();
         let n = points.len();
-        let mut vertex_tetrahedron = vec![NO_NEIGHBOR; n];
-        for (i, tet) in tetrahedra.iter().enumerate() {
-            for &v in tet {
-                vertex_tetrahedron[v as usize] = i as u32;
-            }
-        }
+        // vertex_tetrahedron[v] = the last tetrahedron with vertex v: last in each of a few
+        // chunks in parallel, then the last chunk that has one.
+        let parts = rayon::current_num_threads().clamp(1, 4);
+        let chunk = tetrahedra.len().div_ceil(parts).max(COMPACT_CHUNK);
+        let last_in_chunk: Vec<Vec<u32>> = tetrahedra
+            .par_chunks(chunk)
+            .enumerate()
+            .map(|(c, tets)| {
+                let mut last = vec![NO_NEIGHBOR; n];
+                for (j, tet) in tets.iter().enumerate() {
+                    for &v in tet {
+                        last[v as usize] = (c * chunk + j) as u32;
+                    }
+                }
+                last
+            })
+            .collect();
+        let mut vertex_tetrahedron: Vec<u32> = (0..n)
+            .into_par_iter()
+            .with_min_len(COMPACT_CHUNK)
+            .map(|v| {
+                last_in_chunk
+                    .iter()
+                    .rev()
+                    .map(|last| last[v])
+                    .find(|&t| t != NO_NEIGHBOR)
+                    .unwrap_or(NO_NEIGHBOR)
+            })
+            .collect();
+        drop(last_in_chunk);
         let mut rep: Vec<u32> = (0..n as u32).collect();
         for (i, &r) in representative.iter().enumerate().take(n) {
             if (r as usize) < n {
