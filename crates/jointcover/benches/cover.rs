@@ -11,7 +11,7 @@ use finer_jointcover::{DecomposeOptions, JointCover, decompose};
 
 mod common;
 
-use common::{Lcg, boxes_3d, polygons_2d};
+use common::{boxes_3d, free_points, polygons_2d};
 
 fn scene(text: &str) -> Scene {
     Scene::from_json_str(text, None).unwrap_or_else(|e| panic!("{e}"))
@@ -19,27 +19,6 @@ fn scene(text: &str) -> Scene {
 
 fn cover(scene: &Scene) -> JointCover {
     decompose(scene, &DecomposeOptions::default()).unwrap_or_else(|e| panic!("{e}"))
-}
-
-/// `n` random free points of the cover (rejection sampling in the box, fixed seed).
-fn free_points(c: &JointCover, n: usize, seed: u64) -> Vec<Vec<f64>> {
-    let mut rng = Lcg(seed);
-    let (lo, hi) = c.bounds;
-    let mut out = Vec::with_capacity(n);
-    let mut hint = 0;
-    while out.len() < n {
-        let p: Vec<f64> = (0..c.dim())
-            .map(|k| lo[k] + (hi[k] - lo[k]) * rng.next())
-            .collect();
-        let Ok(at) = c.locate(&p, hint) else {
-            continue;
-        };
-        hint = at.cell;
-        if at.region.is_some() {
-            out.push(p);
-        }
-    }
-    out
 }
 
 /// Traces the polyline through `points` (each segment from where the last one ended, the

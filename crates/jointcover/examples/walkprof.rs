@@ -9,27 +9,7 @@ mod walk_reference;
 
 use std::time::Instant;
 
-use finer_jointcover::{JointCover, WalkStep};
-
-fn free_points(c: &JointCover, n: usize, seed: u64) -> Vec<Vec<f64>> {
-    let mut rng = common::Lcg(seed);
-    let (lo, hi) = c.bounds;
-    let mut out = Vec::with_capacity(n);
-    let mut hint = 0;
-    while out.len() < n {
-        let p: Vec<f64> = (0..c.dim())
-            .map(|k| lo[k] + (hi[k] - lo[k]) * rng.next())
-            .collect();
-        let Ok(at) = c.locate(&p, hint) else {
-            continue;
-        };
-        hint = at.cell;
-        if at.region.is_some() {
-            out.push(p);
-        }
-    }
-    out
-}
+use finer_jointcover::WalkStep;
 
 /// User + system CPU seconds of this thread (wall time is unreliable on a shared machine).
 fn cpu_seconds() -> f64 {
@@ -75,7 +55,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "first walk (builds the walk index): {:.3}s",
         t.elapsed().as_secs_f64()
     );
-    let points = free_points(&cover, 2000, 5);
+    let points = common::free_points(&cover, 2000, 5);
     let mut out: Vec<WalkStep> = Vec::new();
     let mut reference: Vec<WalkStep> = Vec::new();
     // Same results first.

@@ -175,30 +175,25 @@ impl CavityScratch {
         }
     }
 
-    /// Links the new tetrahedra `ids` (one per facet of `self.boundary`, vertices already set)
-    /// to each other and to the outside of the cavity.
+    /// Links the new tetrahedra `ids` of a star (one per facet of `self.boundary`, vertices
+    /// already set) to each other and to the tetrahedra outside the cavity.
     pub(crate) fn link(&mut self, tets: &[Tet], ids: &[u32]) {
-        link_star(tets, ids, &self.boundary, &mut self.table);
-    }
-}
-
-/// Links the new tetrahedra `ids` of a star (one per facet of `boundary`, vertices already
-/// set) to each other, through `table`, and to the tetrahedra outside the cavity.
-fn link_star(tets: &[Tet], ids: &[u32], boundary: &[Boundary], table: &mut EdgeTable) {
-    table.reset(3 * boundary.len() / 2 + 8);
-    for (&nt, &Boundary { v, k, outside }) in ids.iter().zip(boundary) {
-        let k = k as usize;
-        tets[nt as usize].set_n(k, outside);
-        tets[(outside >> 2) as usize].set_n((outside & 3) as usize, (nt << 2) | k as u32);
-        for (j, others) in OTHER_TWO.iter().enumerate() {
-            if j == k {
-                continue;
-            }
-            let (x, y) = others[k];
-            let here = (nt << 2) | j as u32;
-            if let Some(there) = table.pair(edge_key(v[x], v[y]), here) {
-                tets[nt as usize].set_n(j, there);
-                tets[(there >> 2) as usize].set_n((there & 3) as usize, here);
+        let table = &mut self.table;
+        table.reset(3 * self.boundary.len() / 2 + 8);
+        for (&nt, &Boundary { v, k, outside }) in ids.iter().zip(&self.boundary) {
+            let k = k as usize;
+            tets[nt as usize].set_n(k, outside);
+            tets[(outside >> 2) as usize].set_n((outside & 3) as usize, (nt << 2) | k as u32);
+            for (j, others) in OTHER_TWO.iter().enumerate() {
+                if j == k {
+                    continue;
+                }
+                let (x, y) = others[k];
+                let here = (nt << 2) | j as u32;
+                if let Some(there) = table.pair(edge_key(v[x], v[y]), here) {
+                    tets[nt as usize].set_n(j, there);
+                    tets[(there >> 2) as usize].set_n((there & 3) as usize, here);
+                }
             }
         }
     }
@@ -751,12 +746,7 @@ impl Mesh3 {
             let nt = self.alloc(b.v);
             self.created.push(nt);
         }
-        link_star(
-            &self.tets,
-            &self.created,
-            &scratch.boundary,
-            &mut scratch.table,
-        );
+        scratch.link(&self.tets, &self.created);
         if self.track_vertices {
             for (&nt, b) in self.created.iter().zip(&scratch.boundary) {
                 for &x in &b.v {

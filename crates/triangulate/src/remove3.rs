@@ -16,13 +16,7 @@
 
 use crate::Error;
 use crate::mesh3::{FACET_OUT, GHOST, MAX_SLOTS, Mesh3, NONE};
-use crate::tri3::build_mesh;
-
-/// A facet as an oriented triple rotated to start at its smallest vertex (orientation kept).
-fn oriented_key(f: [u32; 3]) -> [u32; 3] {
-    let r = (0..3).min_by_key(|&i| f[i]).unwrap_or(0);
-    [f[r], f[(r + 1) % 3], f[(r + 2) % 3]]
-}
+use crate::tri3::{build_mesh, canonical_triangle};
 
 impl Mesh3 {
     /// Removes vertex `v` (its point stays in `pts`, no longer a vertex). The vertex map must
@@ -31,8 +25,8 @@ impl Mesh3 {
     /// # Errors
     ///
     /// [`Error::NotAVertex`] if `v` is not a vertex; [`Error::CannotRemove`] if the points left
-    /// around it span no volume (then the hole would be flat) or the mesh would outgrow its
-    /// slots. The mesh is unchanged after an error.
+    /// would span no volume; [`Error::TooManySimplices`] if the mesh would outgrow its slots.
+    /// The mesh is unchanged after an error.
     pub(crate) fn remove_vertex(&mut self, v: u32) -> Result<(), Error> {
         let not_a_vertex = Error::NotAVertex { vertex: v };
         let Some(&t0) = self.vt.get(v as usize) else {
@@ -41,9 +35,10 @@ impl Mesh3 {
         if t0 == NONE || !self.is_alive(t0) || !self.tets[t0 as usize].v().contains(&v) {
             return Err(not_a_vertex);
         }
-        // The star of v, and its link facets as (tetrahedron, facet opposite v).
+        // The star of v, and its link facets (the facets opposite v), each seen from outside
+        // its star tetrahedron, with the packed tetrahedron beyond it.
         let mut star = vec![t0];
-        let mut link: Vec<(u32, usize)> = Vec::new();
+        let mut link_keys: Vec<([u32; 3], u32)> = Vec::new();
         let mut i = 0;
         while let Some(&t) = star.get(i) {
             i += 1;
@@ -51,7 +46,7 @@ impl Mesh3 {
             let n = self.tets[t as usize].n();
             for k in 0..4 {
                 if tv[k] == v {
-                    link.push((t, k));
+                    link_keys.push((canonical_triangle(FACET_OUT[k].map(|x| tv[x])), n[k]));
                     continue;
                 }
                 let u = n[k] >> 2;
@@ -61,17 +56,6 @@ impl Mesh3 {
             }
         }
         let cannot = |reason: &'static str| Error::CannotRemove { vertex: v, reason };
-        // Each link facet, seen from outside its star tetrahedron, with the tetrahedron beyond.
-        let mut link_keys: Vec<([u32; 3], u32)> = link
-            .iter()
-            .map(|&(t, k)| {
-                let tv = self.tets[t as usize].v();
-                (
-                    oriented_key(FACET_OUT[k].map(|x| tv[x])),
-                    self.tets[t as usize].nk(k),
-                )
-            })
-            .collect();
         link_keys.sort_unstable();
         let mut around: Vec<u32> = star
             .iter()
@@ -113,7 +97,7 @@ impl Mesh3 {
         for (f, tv) in fill.iter().enumerate() {
             for (k, facet) in FACET_OUT.iter().enumerate() {
                 faces.push((
-                    oriented_key(facet.map(|j| tv[j])),
+                    canonical_triangle(facet.map(|j| tv[j])),
                     ((f as u32) << 2) | k as u32,
                 ));
             }
@@ -127,7 +111,7 @@ impl Mesh3 {
                 link_used += 1;
                 Across::Outside(link_keys[j].1)
             } else {
-                let rev = oriented_key([key[0], key[2], key[1]]);
+                let rev = canonical_triangle([key[0], key[2], key[1]]);
                 match faces.binary_search_by(|e| e.0.cmp(&rev)) {
                     Ok(j) => Across::Fill(faces[j].1),
                     Err(_) => return Err(cannot("the fill of its hole is not closed")),
@@ -205,7 +189,7 @@ fn flood_inside(
         .collect();
     let is_link = |t: u32, k: usize| {
         let tv = mapped[t as usize];
-        let key = oriented_key(FACET_OUT[k].map(|j| tv[j]));
+        let key = canonical_triangle(FACET_OUT[k].map(|j| tv[j]));
         link_keys.binary_search_by(|e| e.0.cmp(&key)).is_ok()
     };
     let mut taken = vec![false; small.slots()];

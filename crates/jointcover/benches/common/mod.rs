@@ -13,6 +13,27 @@ impl Lcg {
     }
 }
 
+/// `n` random free points of the cover (rejection sampling in the box, fixed seed).
+pub fn free_points(c: &finer_jointcover::JointCover, n: usize, seed: u64) -> Vec<Vec<f64>> {
+    let mut rng = Lcg(seed);
+    let (lo, hi) = c.bounds;
+    let mut out = Vec::with_capacity(n);
+    let mut hint = 0;
+    while out.len() < n {
+        let p: Vec<f64> = (0..c.dim())
+            .map(|k| lo[k] + (hi[k] - lo[k]) * rng.next())
+            .collect();
+        let Ok(at) = c.locate(&p, hint) else {
+            continue;
+        };
+        hint = at.cell;
+        if at.region.is_some() {
+            out.push(p);
+        }
+    }
+    out
+}
+
 /// `side * side` star-shaped 10-gons (concave), one per unit cell.
 pub fn polygons_2d(side: usize) -> String {
     let mut rng = Lcg(7);

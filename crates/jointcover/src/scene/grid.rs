@@ -35,8 +35,9 @@ impl<const D: usize> Grid<D> {
             cells: vec![Vec::new(); total],
         };
         for (i, b) in boxes.iter().enumerate() {
-            let (lo, hi) = grid.cell_range(&b.min, &b.max);
-            grid.for_cells(&lo, &hi, |c, cells| cells[c].push(i as u32));
+            for c in grid.cells_of(&b.min, &b.max) {
+                grid.cells[c].push(i as u32);
+            }
         }
         grid
     }
@@ -57,19 +58,15 @@ impl<const D: usize> Grid<D> {
         )
     }
 
-    fn for_cells(
-        &mut self,
-        lo: &[usize; D],
-        hi: &[usize; D],
-        mut f: impl FnMut(usize, &mut Vec<Vec<u32>>),
-    ) {
+    /// Calls `f` with the flat index of every cell from `lo` to `hi` (inclusive).
+    fn for_cells(&self, lo: &[usize; D], hi: &[usize; D], mut f: impl FnMut(usize)) {
         let mut idx = *lo;
         loop {
             let mut flat = 0;
             for k in (0..D).rev() {
                 flat = flat * self.dims[k] + idx[k];
             }
-            f(flat, &mut self.cells);
+            f(flat);
             let mut k = 0;
             loop {
                 if k == D {
@@ -85,46 +82,36 @@ impl<const D: usize> Grid<D> {
         }
     }
 
+    /// The flat indices of the cells the box from `lo` to `hi` overlaps.
+    fn cells_of(&self, lo: &[f64; D], hi: &[f64; D]) -> Vec<usize> {
+        let (lo, hi) = self.cell_range(lo, hi);
+        let mut out = Vec::new();
+        self.for_cells(&lo, &hi, |c| out.push(c));
+        out
+    }
+
     /// Indices of items whose boxes may meet the box `b` (every item whose box does is
     /// among them), sorted, without repeats.
     pub fn in_box(&self, b: &Aabb<D>) -> Vec<u32> {
         let (lo, hi) = self.cell_range(&b.min, &b.max);
         let mut out = Vec::new();
-        let mut idx = lo;
-        loop {
-            let mut flat = 0;
-            for k in (0..D).rev() {
-                flat = flat * self.dims[k] + idx[k];
-            }
-            out.extend_from_slice(&self.cells[flat]);
-            let mut k = 0;
-            loop {
-                if k == D {
-                    out.sort_unstable();
-                    out.dedup();
-                    return out;
-                }
-                if idx[k] < hi[k] {
-                    idx[k] += 1;
-                    break;
-                }
-                idx[k] = lo[k];
-                k += 1;
-            }
-        }
+        self.for_cells(&lo, &hi, |c| out.extend_from_slice(&self.cells[c]));
+        out.sort_unstable();
+        out.dedup();
+        out
     }
 
     /// Moves item `i` from the cells of box `from` to those of box `to`, keeping every bucket
     /// sorted (as [`Grid::new`] builds them).
     pub fn reposition(&mut self, i: u32, from: &Aabb<D>, to: &Aabb<D>) {
-        let (lo, hi) = self.cell_range(&from.min, &from.max);
-        self.for_cells(&lo, &hi, |c, cells| cells[c].retain(|&x| x != i));
-        let (lo, hi) = self.cell_range(&to.min, &to.max);
-        self.for_cells(&lo, &hi, |c, cells| {
-            if let Err(at) = cells[c].binary_search(&i) {
-                cells[c].insert(at, i);
+        for c in self.cells_of(&from.min, &from.max) {
+            self.cells[c].retain(|&x| x != i);
+        }
+        for c in self.cells_of(&to.min, &to.max) {
+            if let Err(at) = self.cells[c].binary_search(&i) {
+                self.cells[c].insert(at, i);
             }
-        });
+        }
     }
 
     /// Indices of items whose boxes may contain `p`: the bucket of the one grid cell holding it
@@ -139,31 +126,9 @@ impl<const D: usize> Grid<D> {
 
     /// Indices of items whose boxes may come within `tol` of `p`, sorted, without repeats.
     pub fn near(&self, p: &[f64; D], tol: f64) -> Vec<u32> {
-        let lo: [f64; D] = std::array::from_fn(|k| p[k] - tol);
-        let hi: [f64; D] = std::array::from_fn(|k| p[k] + tol);
-        let (lo, hi) = self.cell_range(&lo, &hi);
-        let mut out = Vec::new();
-        let mut idx = lo;
-        loop {
-            let mut flat = 0;
-            for k in (0..D).rev() {
-                flat = flat * self.dims[k] + idx[k];
-            }
-            out.extend_from_slice(&self.cells[flat]);
-            let mut k = 0;
-            loop {
-                if k == D {
-                    out.sort_unstable();
-                    out.dedup();
-                    return out;
-                }
-                if idx[k] < hi[k] {
-                    idx[k] += 1;
-                    break;
-                }
-                idx[k] = lo[k];
-                k += 1;
-            }
-        }
+        self.in_box(&Aabb {
+            min: std::array::from_fn(|k| p[k] - tol),
+            max: std::array::from_fn(|k| p[k] + tol),
+        })
     }
 }
