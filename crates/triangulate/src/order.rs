@@ -119,10 +119,95 @@ fn hilbert_2d_bits(mut x: u32, mut y: u32) -> u64 {
     d
 }
 
+/// Levels of the 3D curve: 2^21 cells per axis, so that a key fills 63 bits.
+const BITS_3D: u32 = 21;
+
+/// A state of the 3D curve's digit automaton, packed: bits 0–5 the axis permutation (two bits
+/// per transformed axis naming the raw axis it reads), bits 6–8 the axes complemented, bit 9 the
+/// parity carried by the Gray decoding. See [`HILBERT_3D_TABLE`].
+const HILBERT_3D_START: u16 = 0b10_01_00;
+
+/// The 3D curve of [`hilbert_3d_bits`] as an automaton, one level per look-up: entry
+/// `state << 3 | cell` (`cell` = the level's bit of x, y, z in bits 0, 1, 2) holds the level's
+/// three key bits in bits 0–2 and the next state above them.
+///
+/// Skilling's transform at one level only permutes and complements the lower bits of the three
+/// coordinates depending on the level's (already transformed) bits, and his Gray decoding
+/// complements every lower bit when the transformed z-digit of a level is odd; so the state
+/// after any number of levels is a signed axis permutation plus one parity bit. The test
+/// `table_hilbert_3d_equals_the_transpose_method` checks the table against the original.
+const HILBERT_3D_TABLE: [u16; 8192] = {
+    let mut table = [0u16; 8192];
+    let mut state = 0usize;
+    while state < 1024 {
+        let mut cell = 0usize;
+        while cell < 8 {
+            let mut perm = [state & 3, (state >> 2) & 3, (state >> 4) & 3];
+            let mut flip = [(state >> 6) & 1, (state >> 7) & 1, (state >> 8) & 1];
+            let parity = (state >> 9) & 1;
+            let mut w = [0usize; 3];
+            let mut i = 0;
+            while i < 3 {
+                // perm entries of unused codes may be 3: read them as axis 0, never reached.
+                let axis = if perm[i] < 3 { perm[i] } else { 0 };
+                w[i] = ((cell >> axis) & 1) ^ flip[i];
+                i += 1;
+            }
+            // Skilling's step for this level, acting on the transform of the lower bits.
+            let mut i = 0;
+            while i < 3 {
+                if w[i] == 1 {
+                    flip[0] ^= 1;
+                } else {
+                    let (p, f) = (perm[0], flip[0]);
+                    perm[0] = perm[i];
+                    flip[0] = flip[i];
+                    perm[i] = p;
+                    flip[i] = f;
+                }
+                i += 1;
+            }
+            let g0 = w[0];
+            let g1 = w[1] ^ g0;
+            let g2 = w[2] ^ g1;
+            let digit = ((g0 ^ parity) << 2) | ((g1 ^ parity) << 1) | (g2 ^ parity);
+            let next = perm[0]
+                | (perm[1] << 2)
+                | (perm[2] << 4)
+                | (flip[0] << 6)
+                | (flip[1] << 7)
+                | (flip[2] << 8)
+                | ((parity ^ g2) << 9);
+            table[(state << 3) | cell] = ((next << 3) | digit) as u16;
+            cell += 1;
+        }
+        state += 1;
+    }
+    table
+};
+
+/// Position on the 3D Hilbert curve of order 21 of the cell `c` (each coordinate below 2^21):
+/// the curve of Skilling's transpose method ([`hilbert_3d_bits`]), one table look-up per level.
+#[inline]
+fn hilbert_3d(c: [u32; 3]) -> u64 {
+    let mut state = HILBERT_3D_START as usize;
+    let mut key = 0u64;
+    let mut b = BITS_3D;
+    while b > 0 {
+        b -= 1;
+        let cell = ((c[0] >> b) & 1) | (((c[1] >> b) & 1) << 1) | (((c[2] >> b) & 1) << 2);
+        let entry = HILBERT_3D_TABLE[(state << 3) | cell as usize];
+        key = (key << 3) | u64::from(entry & 7);
+        state = usize::from(entry >> 3);
+    }
+    key
+}
+
 /// Position on the 3D Hilbert curve of order 21 of the cell `c` (Skilling's transpose method,
 /// "Programming the Hilbert curve", 2004), without data-dependent branches (they would be
 /// mispredicted about half the time).
-fn hilbert_3d(mut c: [u32; 3]) -> u64 {
+#[cfg_attr(not(test), allow(dead_code))]
+fn hilbert_3d_bits(mut c: [u32; 3]) -> u64 {
     const BITS: u32 = 21;
     let m: u32 = 1 << (BITS - 1);
     // Inverse undo of excess work.
@@ -158,6 +243,7 @@ fn hilbert_3d(mut c: [u32; 3]) -> u64 {
 }
 
 /// The low 21 bits of `x` moved to every third bit (bit `b` to bit `3b`).
+#[cfg_attr(not(test), allow(dead_code))]
 fn spread_3(x: u32) -> u64 {
     let mut x = u64::from(x) & 0x1f_ffff;
     x = (x | (x << 32)) & 0x001f_0000_0000_ffff;
@@ -340,6 +426,25 @@ mod tests {
             (12345, 54321),
         ] {
             assert_eq!(hilbert_2d(x, y), hilbert_2d_bits(x, y));
+        }
+    }
+
+    #[test]
+    fn table_hilbert_3d_equals_the_transpose_method() {
+        let mut rng = SplitMix64::new(11);
+        for _ in 0..200_000 {
+            let c = [0; 3].map(|_: u32| rng.below(1 << 21) as u32);
+            assert_eq!(hilbert_3d(c), hilbert_3d_bits(c), "{c:?}");
+        }
+        let top = (1 << 21) - 1;
+        for c in [
+            [0, 0, 0],
+            [top, 0, 0],
+            [0, top, 0],
+            [0, 0, top],
+            [top, top, top],
+        ] {
+            assert_eq!(hilbert_3d(c), hilbert_3d_bits(c), "{c:?}");
         }
     }
 

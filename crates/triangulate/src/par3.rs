@@ -55,6 +55,12 @@ fn belongs(v: [u32; 4], sides: &[u8], side: u8) -> bool {
             .all(|&x| x == GHOST || sides.get(x as usize) == Some(&side))
 }
 
+/// A worker on cache lines of its own. The two workers' fields (the scratch buffers' lengths,
+/// the walk start, the counters) change at every insertion; side by side in one array they
+/// shared a cache line, and that false sharing slowed one thread by up to a quarter.
+#[repr(align(128))]
+struct Padded<T>(T);
+
 /// One thread's state while it inserts the points of its side.
 struct SideWorker<'a> {
     side: u8,
@@ -226,6 +232,10 @@ pub(crate) fn insert_round(
     Ok(duplicates)
 }
 
+/// Boundary facets each worker's buffers have room for from the start (cavities of a uniform
+/// mesh have about 30).
+const RESERVED_FACETS: usize = 512;
+
 /// Deferred points of a first pass from which a second pass pays.
 const SECOND_PASS: usize = 1 << 12;
 
@@ -278,12 +288,13 @@ fn insert_on_two_threads(
     let worker = |side: u8, free: Vec<u32>| {
         let mut scratch = CavityScratch::default();
         scratch.fit(slots);
+        scratch.reserve(RESERVED_FACETS);
         SideWorker {
             side,
             sides,
             scratch,
             free,
-            ids: Vec::new(),
+            ids: Vec::with_capacity(RESERVED_FACETS),
             fresh: fresh[side as usize].clone(),
             last: starts[side as usize],
             rng: 0x9e37_79b9 ^ u32::from(side),
@@ -293,10 +304,10 @@ fn insert_on_two_threads(
             ghost_delta: 0,
         }
     };
-    let mut workers = [worker(0, free), worker(1, free_1)];
+    let mut workers = [Padded(worker(0, free)), Padded(worker(1, free_1))];
     {
         let shared: &Mesh3 = mesh;
-        let [w0, w1] = &mut workers;
+        let [Padded(w0), Padded(w1)] = &mut workers;
         rayon::join(
             || w0.run(shared, halves[0].iter().copied()),
             || w1.run(shared, halves[1].iter().copied()),
@@ -304,7 +315,7 @@ fn insert_on_two_threads(
     }
     let mut deferred = Vec::new();
     let mut free = Vec::new();
-    for w in workers {
+    for Padded(w) in workers {
         mesh.adjust_counts(w.live_delta, w.ghost_delta);
         if w.last != NONE {
             mesh.set_last(w.last);

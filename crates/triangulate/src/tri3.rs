@@ -247,43 +247,61 @@ impl Triangulation3 {
             None => v,
         };
         let slots = mesh.slots();
-        let is_finite = |t: &u32| {
-            let v = mesh.tets[*t as usize].v();
-            v[0] != DEAD && v[3] != GHOST
-        };
-        let ids: Vec<u32> = (0..slots as u32)
+        // One pass over the slots, a chunk per task: each chunk's finite tetrahedra and ghosts.
+        let per_chunk: Vec<(Vec<u32>, Vec<u32>)> = (0..slots.div_ceil(COMPACT_CHUNK))
             .into_par_iter()
-            .with_min_len(COMPACT_CHUNK)
-            .filter(is_finite)
+            .map(|c| {
+                let lo = c * COMPACT_CHUNK;
+                let hi = (lo + COMPACT_CHUNK).min(slots);
+                let (mut finite, mut ghosts) = (Vec::with_capacity(hi - lo), Vec::new());
+                for t in lo as u32..hi as u32 {
+                    let v = mesh.tets[t as usize].v();
+                    if v[0] != DEAD {
+                        if v[3] == GHOST {
+                            ghosts.push(t);
+                        } else {
+                            finite.push(t);
+                        }
+                    }
+                }
+                (finite, ghosts)
+            })
             .collect();
-        // compact[slot] = the slot's finite tetrahedron's new id; `ids` is increasing, so each
-        // chunk of slots finds its tetrahedra as one run of `ids`.
+        // compact[slot] = the slot's finite tetrahedron's new id (new ids follow slot order).
+        let offsets: Vec<usize> = per_chunk
+            .iter()
+            .scan(0, |total, (finite, _)| {
+                let at = *total;
+                *total += finite.len();
+                Some(at)
+            })
+            .collect();
         let mut compact = vec![NO_NEIGHBOR; slots];
         compact
             .par_chunks_mut(COMPACT_CHUNK)
+            .zip(&per_chunk)
+            .zip(&offsets)
             .enumerate()
-            .for_each(|(c, chunk)| {
-                let lo = (c * COMPACT_CHUNK) as u32;
-                let first = ids.partition_point(|&t| t < lo);
-                for (j, &t) in ids[first..].iter().enumerate() {
-                    match chunk.get_mut((t - lo) as usize) {
-                        Some(slot) => *slot = (first + j) as u32,
-                        None => break,
-                    }
+            .for_each(|(c, ((chunk, (finite, _)), &at))| {
+                let lo = c * COMPACT_CHUNK;
+                for (j, &t) in finite.iter().enumerate() {
+                    chunk[t as usize - lo] = (at + j) as u32;
                 }
             });
-        let tetrahedra: Vec<[u32; 4]> = ids
+        let ids: Vec<u32> = per_chunk
             .par_iter()
-            .map(|&t| relabel(mesh.tets[t as usize].v()))
+            .flat_map_iter(|(finite, _)| finite.iter().copied())
             .collect();
-        let neighbors: Vec<[u32; 4]> = ids
-            .par_iter()
+        let (mut tetrahedra, mut neighbors) = (Vec::new(), Vec::new());
+        ids.par_iter()
             .map(|&t| {
-                mesh.tets[t as usize]
-                    .n()
-                    .map(|u| compact[(u >> 2) as usize])
+                let tet = &mesh.tets[t as usize];
+                let n = tet.n().map(|u| compact[(u >> 2) as usize]);
+                (relabel(tet.v()), n)
             })
-            .collect();
+            .unzip_into_vecs(&mut tetrahedra, &mut neighbors);
+        drop(ids);
+        drop(compact);
         let n = points.len();
         // vertex_tetrahedron[v] = the last tetrahedron with vertex v: last in each of a few
         // chunks in parallel, then the last chunk that has one.
@@ -337,15 +355,12 @@ impl Triangulation3 {
                 vertex_tetrahedron[i] = vertex_tetrahedron[r as usize];
             }
         }
-        let hull: Vec<[u32; 3]> = (0..slots as u32)
-            .into_par_iter()
-            .with_min_len(COMPACT_CHUNK)
-            .filter_map(|g| {
-                let v = mesh.tets[g as usize].v();
-                (v[0] != DEAD && v[3] == GHOST).then(|| {
-                    let v = relabel(v);
-                    canonical_triangle([v[0], v[1], v[2]])
-                })
+        let hull: Vec<[u32; 3]> = per_chunk
+            .par_iter()
+            .flat_map_iter(|(_, ghosts)| ghosts.iter())
+            .map(|&g| {
+                let v = relabel(mesh.tets[g as usize].v());
+                canonical_triangle([v[0], v[1], v[2]])
             })
             .collect();
         Triangulation3 {
