@@ -153,26 +153,37 @@ pub enum Error {
 /// Largest number of input points (indices are `u32`, with a few values reserved).
 pub const MAX_POINTS: usize = (u32::MAX - 16) as usize;
 
-/// Checks every coordinate of every point; the first problem found is returned.
+/// Checks every coordinate of every point; the first problem found (lowest index, then axis)
+/// is returned.
 pub(crate) fn check_points<const D: usize>(points: &[[f64; D]]) -> Result<(), Error> {
+    use rayon::prelude::*;
     if points.len() > MAX_POINTS {
         return Err(Error::TooManyPoints {
             count: points.len(),
             max: MAX_POINTS,
         });
     }
-    for (index, p) in points.iter().enumerate() {
-        for (axis, &value) in p.iter().enumerate() {
-            match predicates::check_coordinate(value) {
-                Ok(()) => {}
+    let problem = |(index, p): (usize, &[f64; D])| {
+        p.iter()
+            .enumerate()
+            .find_map(|(axis, &value)| match predicates::check_coordinate(value) {
+                Ok(()) => None,
                 Err(predicates::CoordinateProblem::NotFinite) => {
-                    return Err(Error::NonFinite { index, axis, value });
+                    Some(Error::NonFinite { index, axis, value })
                 }
                 Err(predicates::CoordinateProblem::OutOfRange) => {
-                    return Err(Error::OutOfRange { index, axis, value });
+                    Some(Error::OutOfRange { index, axis, value })
                 }
-            }
-        }
-    }
-    Ok(())
+            })
+    };
+    let first = if points.len() >= 1 << 16 {
+        points
+            .par_iter()
+            .enumerate()
+            .with_min_len(1 << 14)
+            .find_map_first(problem)
+    } else {
+        points.iter().enumerate().find_map(problem)
+    };
+    first.map_or(Ok(()), Err)
 }

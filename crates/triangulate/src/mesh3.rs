@@ -53,14 +53,37 @@ const OUT: u8 = 2;
 /// outside the tetrahedron.
 pub(crate) const FACET_OUT: [[usize; 3]; 4] = [[1, 2, 3], [0, 3, 2], [0, 1, 3], [0, 2, 1]];
 
-/// For facets `j != k`, the two vertex positions other than `j` and `k` (the edge shared by the
-/// facets opposite `j` and `k`).
-const OTHER_TWO: [[(usize, usize); 4]; 4] = [
-    [(0, 0), (2, 3), (1, 3), (1, 2)],
-    [(2, 3), (0, 0), (0, 3), (0, 2)],
-    [(1, 3), (0, 3), (0, 0), (0, 1)],
-    [(1, 2), (0, 2), (0, 1), (0, 0)],
-];
+/// For a positive tetrahedron whose new point is at position `k`: its three facets `j != k`
+/// through the new point, each as `(j, x, y)` with `x`, `y` the facet's other two vertex
+/// positions in the order they follow the new point counter-clockwise seen from outside, so
+/// that facet `j` is `(k, x, y)` seen from outside. The tetrahedron across facet `j`, also
+/// positive, sees the same facet as `(k, y, x)`: the directed edge `x → y` of one is `y → x` of
+/// the other.
+const SIDES: [[(usize, usize, usize); 3]; 4] = {
+    let mut table = [[(0, 0, 0); 3]; 4];
+    let mut k = 0;
+    while k < 4 {
+        let mut j = 0;
+        let mut n = 0;
+        while j < 4 {
+            if j != k {
+                let f = FACET_OUT[j];
+                let at = if f[0] == k {
+                    0
+                } else if f[1] == k {
+                    1
+                } else {
+                    2
+                };
+                table[k][n] = (j, f[(at + 1) % 3], f[(at + 2) % 3]);
+                n += 1;
+            }
+            j += 1;
+        }
+        k += 1;
+    }
+    table
+};
 
 /// Where a walk from a hint ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -118,15 +141,29 @@ impl EdgeTable {
         }
     }
 
-    /// Returns the value stored under `key` if there is one, else stores `val` under it.
+    /// Stores `val` under `key`, which must not be stored yet.
     #[inline]
-    fn pair(&mut self, key: u64, val: u32) -> Option<u32> {
+    fn insert(&mut self, key: u64, val: u32) {
         let mask = self.slots.len() - 1;
         let mut i = (key.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> (64 - self.bits)) as usize;
         loop {
             let slot = &mut self.slots[i & mask];
             if slot.2 != self.stamp {
                 *slot = (key, val, self.stamp);
+                return;
+            }
+            i += 1;
+        }
+    }
+
+    /// The value stored under `key`, if any.
+    #[inline]
+    fn get(&self, key: u64) -> Option<u32> {
+        let mask = self.slots.len() - 1;
+        let mut i = (key.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> (64 - self.bits)) as usize;
+        loop {
+            let slot = &self.slots[i & mask];
+            if slot.2 != self.stamp {
                 return None;
             }
             if slot.0 == key {
@@ -137,10 +174,10 @@ impl EdgeTable {
     }
 }
 
+/// Key of the directed edge `a → b`.
 #[inline(always)]
 fn edge_key(a: u32, b: u32) -> u64 {
-    let (lo, hi) = if a < b { (a, b) } else { (b, a) };
-    (u64::from(lo) << 32) | u64::from(hi)
+    (u64::from(a) << 32) | u64::from(b)
 }
 
 /// Per-thread scratch of a cavity search, kept to avoid allocation per insertion.
@@ -187,22 +224,27 @@ impl CavityScratch {
 
     /// Links the new tetrahedra `ids` of a star (one per facet of `self.boundary`, vertices
     /// already set) to each other and to the tetrahedra outside the cavity.
+    ///
+    /// Two passes over the star: the first files every new facet under its directed edge (see
+    /// [`SIDES`]), the second looks up the reversed edge. Every look-up finds its partner, so
+    /// neither pass has a branch that goes both ways (pairing in one pass would store or find
+    /// at random).
     pub(crate) fn link(&mut self, tets: &[Tet], ids: &[u32]) {
         let table = &mut self.table;
-        table.reset(3 * self.boundary.len() / 2 + 8);
+        table.reset(3 * self.boundary.len());
         for (&nt, &Boundary { v, k, outside }) in ids.iter().zip(&self.boundary) {
             let k = k as usize;
             tets[nt as usize].set_n(k, outside);
             tets[(outside >> 2) as usize].set_n((outside & 3) as usize, (nt << 2) | k as u32);
-            for (j, others) in OTHER_TWO.iter().enumerate() {
-                if j == k {
-                    continue;
-                }
-                let (x, y) = others[k];
-                let here = (nt << 2) | j as u32;
-                if let Some(there) = table.pair(edge_key(v[x], v[y]), here) {
+            for (j, x, y) in SIDES[k] {
+                table.insert(edge_key(v[x], v[y]), (nt << 2) | j as u32);
+            }
+        }
+        for (&nt, &Boundary { v, k, .. }) in ids.iter().zip(&self.boundary) {
+            let k = k as usize;
+            for (j, x, y) in SIDES[k] {
+                if let Some(there) = table.get(edge_key(v[y], v[x])) {
                     tets[nt as usize].set_n(j, there);
-                    tets[(there >> 2) as usize].set_n((there & 3) as usize, here);
                 }
             }
         }
@@ -318,6 +360,9 @@ pub(crate) struct Mesh3 {
     /// Per slot: 0, or [`IN`] / [`OUT`] during a cavity search (reset after it). One byte per
     /// slot keeps the array small enough to stay in cache.
     scratch: CavityScratch,
+    /// The scratches of the two threads of [`crate::par3`], kept between its passes so that
+    /// their mark arrays are allocated (and their pages touched) once.
+    pub(crate) side_scratch: [CavityScratch; 2],
     /// Tetrahedra created by the last insertion (the first is the new point's last-touched
     /// tetrahedron).
     pub(crate) created: Vec<u32>,
@@ -378,6 +423,7 @@ impl Mesh3 {
             last: 0,
             rng: 0x9e37_79b9,
             scratch: CavityScratch::default(),
+            side_scratch: Default::default(),
             created: Vec::new(),
         };
         let v = [a, b, c, d];

@@ -152,6 +152,7 @@ impl SideWorker<'_> {
             }
         }
         self.scratch.link(&mesh.tets, &ids);
+
         // Start the next walk in a finite new tetrahedron (one always exists: the star of
         // the new point is a closed surface, not all of it at infinity).
         if let Some(&t) = ids.iter().find(|&&t| mesh.tets[t as usize].vk(3) != GHOST) {
@@ -285,8 +286,8 @@ fn insert_on_two_threads(
         (base + reserve[0]) as u32..(base + reserve[0] + reserve[1]) as u32,
     ];
     let slots = mesh.tets.len();
-    let worker = |side: u8, free: Vec<u32>| {
-        let mut scratch = CavityScratch::default();
+    let [scratch_0, scratch_1] = std::mem::take(&mut mesh.side_scratch);
+    let worker = |side: u8, free: Vec<u32>, mut scratch: CavityScratch| {
         scratch.fit(slots);
         scratch.reserve(RESERVED_FACETS);
         SideWorker {
@@ -304,7 +305,10 @@ fn insert_on_two_threads(
             ghost_delta: 0,
         }
     };
-    let mut workers = [Padded(worker(0, free)), Padded(worker(1, free_1))];
+    let mut workers = [
+        Padded(worker(0, free, scratch_0)),
+        Padded(worker(1, free_1, scratch_1)),
+    ];
     {
         let shared: &Mesh3 = mesh;
         let [Padded(w0), Padded(w1)] = &mut workers;
@@ -315,7 +319,8 @@ fn insert_on_two_threads(
     }
     let mut deferred = Vec::new();
     let mut free = Vec::new();
-    for Padded(w) in workers {
+    for (s, Padded(w)) in workers.into_iter().enumerate() {
+        mesh.side_scratch[s] = w.scratch;
         mesh.adjust_counts(w.live_delta, w.ghost_delta);
         if w.last != NONE {
             mesh.set_last(w.last);
