@@ -48,6 +48,8 @@ fn walks(
 ) {
     let points = free_points(c, 2000, 5);
     let mut out = Vec::new();
+    // The walks over the walk index (built here, not in the timed loop).
+    c.prepare_walks();
     let steps = trace_all(c, &points, &mut out);
     g.throughput(Throughput::Elements(steps as u64));
     g.bench_function(

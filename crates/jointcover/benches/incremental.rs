@@ -30,6 +30,14 @@ fn bench(c: &mut Criterion) {
             r.map(|()| inc.cover().regions.len())
         })
     });
+    // A move followed by one walk: the first walk after an edit pays for the walk index.
+    g.bench_function("move one obstacle, then locate a point", |b| {
+        b.iter(|| {
+            let r = inc.move_obstacle(id, [0.03 * sign, 0.02 * sign]);
+            sign = -sign;
+            r.map(|()| inc.cover().locate(&[0.5, 0.5], 0).is_ok())
+        })
+    });
     g.finish();
     // Where an update's time goes: the mean of each step over 100 more moves.
     let runs = 100;

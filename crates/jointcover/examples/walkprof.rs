@@ -1,11 +1,10 @@
 //! Times `trace_into` and `locate` on the large generated benchmark scenes against the
-//! straightforward walks they replaced (development aid, for profiling):
+//! straightforward walks over the cell arrays (`trace_direct_into`, `locate_direct`: what a
+//! cover uses before its walk index pays; development aid, for profiling):
 //! `cargo run --release -p finer-jointcover --example walkprof -- 3d 10` (scene, rounds; add
 //! `new` or `old` as a third argument to time one of them only).
 #[path = "../benches/common/mod.rs"]
 mod common;
-#[path = "../tests/walk_reference/mod.rs"]
-mod walk_reference;
 
 use std::time::Instant;
 
@@ -50,6 +49,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         cover.mesh.cells.len()
     );
     let t = Instant::now();
+    cover.prepare_walks();
     cover.locate(&vec![cover.bounds.0[0]; cover.dim()], 0)?;
     println!(
         "first walk (builds the walk index): {:.3}s",
@@ -64,12 +64,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         out.clear();
         reference.clear();
         let end = cover.trace_into(&w[0], &w[1], hint, &mut out)?;
-        let (ref_end, ref_steps) =
-            walk_reference::trace_into(&cover, &w[0], &w[1], ref_hint, &mut reference, None);
-        assert_eq!((end.cell, end.steps), (ref_end, ref_steps));
+        let reference_end = cover.trace_direct_into(&w[0], &w[1], ref_hint, &mut reference)?;
+        assert_eq!(end, reference_end);
         assert_eq!(out, reference);
         hint = end.cell;
-        ref_hint = ref_end;
+        ref_hint = reference_end.cell;
     }
     // Rounds alternate between the two walks, so that both see the same machine load.
     let mut trace_cpu = [0.0f64; 2];
@@ -92,10 +91,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     hint = end.cell;
                     steps[i] += end.steps;
                 } else {
-                    let (end, s) =
-                        walk_reference::trace_into(&cover, &w[0], &w[1], hint, &mut out, None);
-                    hint = end;
-                    steps[i] += s;
+                    let end = cover.trace_direct_into(&w[0], &w[1], hint, &mut out)?;
+                    hint = end.cell;
+                    steps[i] += end.steps;
                 }
             }
             trace_wall[i] += t.elapsed().as_secs_f64();
@@ -106,7 +104,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 h = if new {
                     cover.locate(p, h).map(|l| l.cell).unwrap_or(0)
                 } else {
-                    walk_reference::locate_cell(&cover, p, h)
+                    cover.locate_direct(p, h).unwrap_or(0)
                 };
             }
             locate_wall[i] += t.elapsed().as_secs_f64();

@@ -144,8 +144,9 @@ pub struct JointCover {
     /// Build figures.
     pub stats: Stats,
     /// Walk-only copy of `mesh`, `region_of`, `face_portal` and the portals' directions, built
-    /// by the first walk (`crate::walk_index`). Code that edits those in place must reset it.
-    pub(crate) walk_index: std::sync::OnceLock<crate::walk_index::WalkIndex>,
+    /// once walks have earned it (`crate::walk`). Code that edits those in place must reset it
+    /// (`JointCover::forget_walks`).
+    pub(crate) walks: crate::walk::Walks,
 }
 
 impl JointCover {
@@ -223,7 +224,7 @@ pub(crate) fn assemble(
         bounds,
         free_measure,
         stats,
-        walk_index: std::sync::OnceLock::new(),
+        walks: crate::walk::Walks::default(),
     }
 }
 

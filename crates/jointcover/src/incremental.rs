@@ -248,9 +248,9 @@ impl IncrementalCover2 {
 
     fn edit(&mut self, edit: PolygonEdit) -> Result<(), UpdateError> {
         let started = std::time::Instant::now();
-        // The walk index is a copy of the cells the edit changes in place: the next walk
-        // rebuilds it.
-        self.cover.walk_index = std::sync::OnceLock::new();
+        // The walk index is a copy of the cells the edit changes in place: drop it, and let
+        // the walks after the edit decide afresh when a new one pays.
+        self.cover.forget_walks();
         let mut clock = PhaseClock::start();
         let n_old = self.plane.polygons.len();
         // A move edits the scene in place; adding and removing renumber, so they copy it.

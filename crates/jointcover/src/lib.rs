@@ -38,6 +38,7 @@ mod sample2;
 mod sample3;
 pub mod scene;
 mod walk;
+mod walk_direct;
 mod walk_index;
 
 pub use cover::{JointCover, ObstacleInfo, Portal, PortalId, Region, RegionId, Stats};

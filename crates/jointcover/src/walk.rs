@@ -6,16 +6,40 @@
 //! the segment's end strictly beyond them (an exact orientation test), and reports the regions,
 //! portals and obstacles it passes in order.
 //!
-//! The walks run over a walk-only copy of the mesh laid out for them (`crate::walk_index`),
-//! built by the first walk; they make the decisions the straightforward walks over
-//! [`crate::mesh::CellMesh`] make, which the differential tests check
-//! (`tests/walk_differential.rs`, against `tests/walk_reference`).
+//! The walks run over a walk-only copy of the mesh laid out for them (`crate::walk_index`)
+//! once it is worth building: a new or just edited cover walks the cell arrays directly
+//! (`crate::walk_direct`) until its walks have visited as many cells as the mesh has, about
+//! when the index's build cost has been lost to the slower steps (the rent-or-buy rule, at most
+//! twice the better of the two choices). So a few walks after an incremental update cost a few
+//! walks, not an index build. Both kinds of walk make the same decisions, which the
+//! differential tests check (`tests/walk_differential.rs`). [`JointCover::prepare_walks`]
+//! builds the index at once.
 
 use crate::cover::{JointCover, PortalId, RegionId};
 use crate::graph::Crossing;
 use crate::mesh::{CellKind, NONE};
 use crate::scene::ObstacleId;
+use crate::walk_direct;
 use crate::walk_index::{WalkIndex, prefetch};
+use std::sync::OnceLock;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// A cover's walk index and what decides when to build it.
+#[derive(Debug, Default)]
+pub(crate) struct Walks {
+    index: OnceLock<WalkIndex>,
+    /// Cells visited by direct walks (without the index) since the cover was built or edited.
+    direct_steps: AtomicUsize,
+}
+
+impl Clone for Walks {
+    fn clone(&self) -> Self {
+        Walks {
+            index: self.index.clone(),
+            direct_steps: AtomicUsize::new(self.direct_steps.load(Ordering::Relaxed)),
+        }
+    }
+}
 
 /// What lies at a point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -83,9 +107,9 @@ impl JointCover {
         }
     }
 
-    /// The walk-only copy of the mesh, built on first use.
+    /// The walk-only copy of the mesh, built now if it is not yet.
     fn walk_index(&self) -> &WalkIndex {
-        self.walk_index.get_or_init(|| {
+        self.walks.index.get_or_init(|| {
             WalkIndex::build(
                 &self.mesh,
                 &self.region_of,
@@ -96,6 +120,31 @@ impl JointCover {
         })
     }
 
+    /// The walk index if it is built or now worth building (direct walks have visited as many
+    /// cells as the mesh has), else `None`: walk the cell arrays.
+    fn walk_index_if_worth_it(&self) -> Option<&WalkIndex> {
+        if let Some(w) = self.walks.index.get() {
+            return Some(w);
+        }
+        (self.walks.direct_steps.load(Ordering::Relaxed) >= self.mesh.cells.len())
+            .then(|| self.walk_index())
+    }
+
+    fn count_direct_steps(&self, steps: usize) {
+        self.walks.direct_steps.fetch_add(steps, Ordering::Relaxed);
+    }
+
+    /// Builds the walk index now (the first walks would otherwise run without it until it pays
+    /// for itself): for a cover about to be walked a lot, or to time walks without the build.
+    pub fn prepare_walks(&self) {
+        self.walk_index();
+    }
+
+    /// Drops the walk index and the walk count: for code that edits the cells in place.
+    pub(crate) fn forget_walks(&mut self) {
+        self.walks = Walks::default();
+    }
+
     /// The cell containing point `p` (given in the scene's dimension), walking from cell `hint`
     /// (any value; an out-of-range hint starts from cell 0).
     ///
@@ -103,9 +152,45 @@ impl JointCover {
     /// The point is outside the workspace box or has the wrong number of coordinates.
     pub fn locate(&self, p: &[f64], hint: u32) -> Result<Location, WalkError> {
         let q = self.point3(p)?;
-        let w = self.walk_index();
-        let record = self.locate_record(w, &q, hint);
-        Ok(self.location_of(w.mesh_cell[record as usize]))
+        let cell = match self.walk_index_if_worth_it() {
+            Some(w) => w.mesh_cell[self.locate_record(w, &q, hint) as usize],
+            None => {
+                let (cell, steps) = walk_direct::locate_cell(self, &q, hint);
+                self.count_direct_steps(steps);
+                cell
+            }
+        };
+        Ok(self.location_of(cell))
+    }
+
+    /// The cell [`Self::locate`] finds, by the walk over the cell arrays whatever the walk
+    /// index's state: the reference the differential tests compare the indexed walk against.
+    ///
+    /// # Errors
+    /// As [`Self::locate`].
+    #[doc(hidden)]
+    pub fn locate_direct(&self, p: &[f64], hint: u32) -> Result<u32, WalkError> {
+        let q = self.point3(p)?;
+        Ok(walk_direct::locate_cell(self, &q, hint).0)
+    }
+
+    /// [`Self::trace_into`] by the walk over the cell arrays whatever the walk index's state:
+    /// the reference the differential tests compare the indexed walk against.
+    ///
+    /// # Errors
+    /// As [`Self::trace_into`].
+    #[doc(hidden)]
+    pub fn trace_direct_into(
+        &self,
+        p: &[f64],
+        q: &[f64],
+        hint: u32,
+        out: &mut Vec<WalkStep>,
+    ) -> Result<TraceEnd, WalkError> {
+        let p = self.point3(p)?;
+        let q = self.point3(q)?;
+        let (cell, steps) = walk_direct::trace_into(self, &p, &q, hint, out);
+        Ok(TraceEnd { cell, steps })
     }
 
     fn location_of(&self, cell: u32) -> Location {
@@ -166,7 +251,11 @@ impl JointCover {
     ) -> Result<TraceEnd, WalkError> {
         let p = self.point3(p)?;
         let q = self.point3(q)?;
-        let w = self.walk_index();
+        let Some(w) = self.walk_index_if_worth_it() else {
+            let (cell, steps) = walk_direct::trace_into(self, &p, &q, hint, out);
+            self.count_direct_steps(steps);
+            return Ok(TraceEnd { cell, steps });
+        };
         let mut c = self.locate_record(w, &p, hint);
         self.push_cell(w.mesh_cell[c as usize], out);
         let arity = w.dim + 1;
@@ -261,7 +350,7 @@ impl JointCover {
 
     /// Records the cell a segment starts in, unless the walk already stands there (the end of
     /// the previous segment of a polyline).
-    fn push_cell(&self, c: u32, out: &mut Vec<WalkStep>) {
+    pub(crate) fn push_cell(&self, c: u32, out: &mut Vec<WalkStep>) {
         let step = match self.mesh.kind[c as usize] {
             CellKind::Free => WalkStep::Region(RegionId(self.region_of[c as usize])),
             CellKind::Obstacle(o) => WalkStep::Obstacle(o),
@@ -269,5 +358,50 @@ impl JointCover {
         if out.last() != Some(&step) {
             out.push(step);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{DecomposeOptions, bundled, decompose};
+
+    /// A fresh cover walks without the index until its walks have visited as many cells as
+    /// the mesh has, then builds it; forgetting the walks starts over. The answers are the same
+    /// throughout (`tests/walk_differential.rs` checks that in depth).
+    #[test]
+    fn the_walk_index_is_built_once_direct_walks_have_paid_for_it() {
+        let scene = bundled::load("maze-2d").unwrap().unwrap();
+        let mut cover = decompose(&scene, &DecomposeOptions::default()).unwrap();
+        let (lo, hi) = (cover.bounds.0, cover.bounds.1);
+        let at = |t: f64| {
+            [
+                lo[0] + t * (hi[0] - lo[0]),
+                lo[1] + (1.0 - t) * (hi[1] - lo[1]),
+            ]
+        };
+        let (p, q) = (at(0.05), at(0.95));
+        let first = cover.trace(&p, &q, 0).unwrap();
+        assert!(
+            cover.walks.index.get().is_none(),
+            "one walk built the index"
+        );
+        let cells = cover.mesh.cells.len();
+        let mut walks = 1;
+        while cover.walks.index.get().is_none() {
+            assert_eq!(cover.trace(&p, &q, 0).unwrap(), first);
+            walks += 1;
+            assert!(walks <= cells + 1, "the index was never built");
+        }
+        let steps = cover
+            .trace_direct_into(&p, &q, 0, &mut Vec::new())
+            .unwrap()
+            .steps;
+        // Built by the first walk after the direct ones reached the mesh's cell count.
+        assert!((walks - 1) * steps >= cells);
+        assert!((walks - 2) * steps < cells);
+        assert_eq!(cover.trace(&p, &q, 0).unwrap(), first);
+        cover.forget_walks();
+        assert!(cover.walks.index.get().is_none());
+        assert_eq!(cover.trace(&p, &q, 0).unwrap(), first);
     }
 }

@@ -301,8 +301,9 @@ fn edits_in_a_larger_scene_give_the_rebuilt_cover() {
         Box::new(move |c| c.add_obstacle("square", &square).map(|_| ())),
         Box::new(|c| c.move_obstacle(ObstacleId(100), [0.01, 0.0])),
     ];
-    // Segments across the scene, walked before and after every edit (so the walks' cached
-    // index must follow the edits).
+    // Segments across the scene, walked before and after every edit with the walk index built
+    // before the edit (so a stale index must not survive it), and after it both without and
+    // with a new index.
     let segments: Vec<([f64; 2], [f64; 2])> = (0..40)
         .map(|i| {
             let t = i as f64 / 40.0;
@@ -316,13 +317,19 @@ fn edits_in_a_larger_scene_give_the_rebuilt_cover() {
             .collect()
     };
     for (k, e) in edits.iter().enumerate() {
+        inc.cover().prepare_walks();
         let _ = walks(inc.cover());
         e(&mut inc).unwrap_or_else(|err| panic!("edit {k}: {err}"));
         let scene =
             finer_jointcover::scene::Scene::from_json_str(&scene_json(inc.plane()), None).unwrap();
         let fresh = decompose(&scene, &options).unwrap();
         identical(inc.cover(), &fresh).unwrap_or_else(|err| panic!("after edit {k}: {err}"));
-        assert_eq!(walks(inc.cover()), walks(&fresh), "walks after edit {k}");
+        let expected = walks(&fresh);
+        assert_eq!(walks(inc.cover()), expected, "walks after edit {k}");
+        inc.cover().prepare_walks();
+        assert_eq!(walks(inc.cover()), expected, "indexed walks after edit {k}");
+        fresh.prepare_walks();
+        assert_eq!(walks(&fresh), expected, "indexed walks of the rebuild {k}");
         let total = fresh.mesh.cells.len();
         assert!(
             inc.last_update().triangles_changed * 10 < total,

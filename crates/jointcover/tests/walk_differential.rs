@@ -1,6 +1,7 @@
 //! `locate` and `trace_into` (walks over the walk index: cell records in Hilbert order, the
 //! jump grid, the shared-cross-product orientation filter) against the straightforward walks
-//! over `CellMesh` they replaced (`walk_reference`): the same cells, the same steps and the
+//! over `CellMesh` that run before the index is built (`locate_direct`, `trace_direct_into`;
+//! the walks as they were written before the index): the same cells, the same steps and the
 //! same regions, portals and obstacles in the same order, on random segments and on
 //! degenerate ones: between mesh vertices, through vertices, along and near edges, in the
 //! axis-parallel planes of the boxes' faces, of length zero; from near, far and out-of-range
@@ -10,7 +11,6 @@
 
 #[path = "../benches/common/mod.rs"]
 mod common;
-mod walk_reference;
 
 use finer_jointcover::scene::Scene;
 use finer_jointcover::{DecomposeOptions, JointCover, WalkStep, bundled, decompose};
@@ -22,8 +22,11 @@ fn cases() -> usize {
         .unwrap_or(150)
 }
 
+/// The cover of `scene`, its walk index built (so that `locate` and `trace_into` use it).
 fn cover_of(scene: &Scene) -> JointCover {
-    decompose(scene, &DecomposeOptions::default()).unwrap()
+    let c = decompose(scene, &DecomposeOptions::default()).unwrap();
+    c.prepare_walks();
+    c
 }
 
 fn bundled_cover(name: &str) -> JointCover {
@@ -188,11 +191,10 @@ fn check_traces(c: &JointCover, seed: u64) {
             out.clear();
             reference.clear();
             let end = c.trace_into(a, b, hint, &mut out).unwrap();
-            let (ref_cell, ref_steps) =
-                walk_reference::trace_into(c, a, b, hint, &mut reference, None);
+            let reference_end = c.trace_direct_into(a, b, hint, &mut reference).unwrap();
             assert_eq!(
                 (end.cell, end.steps, &out),
-                (ref_cell, ref_steps, &reference),
+                (reference_end.cell, reference_end.steps, &reference),
                 "segment {a:?} -> {b:?} (kind {kind}) from hint {hint}"
             );
             near = end.cell;
@@ -204,11 +206,12 @@ fn check_traces(c: &JointCover, seed: u64) {
     reference.clear();
     for w in polyline.windows(2) {
         let end = c.trace_into(&w[0], &w[1], hint, &mut out).unwrap();
-        let (ref_end, ref_steps) =
-            walk_reference::trace_into(c, &w[0], &w[1], ref_hint, &mut reference, None);
-        assert_eq!((end.cell, end.steps), (ref_end, ref_steps));
+        let reference_end = c
+            .trace_direct_into(&w[0], &w[1], ref_hint, &mut reference)
+            .unwrap();
+        assert_eq!(end, reference_end);
         hint = end.cell;
-        ref_hint = ref_end;
+        ref_hint = reference_end.cell;
     }
     assert_eq!(out, reference);
 }
@@ -227,7 +230,7 @@ fn check_locates(c: &JointCover, seed: u64) {
         let at = c.locate(&p, hint).unwrap();
         assert_eq!(
             at.cell,
-            walk_reference::locate_cell(c, &p, hint),
+            c.locate_direct(&p, hint).unwrap(),
             "point {p:?} from hint {hint}"
         );
         assert_eq!(at.region, c.cell_region(at.cell));

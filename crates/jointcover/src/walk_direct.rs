@@ -1,18 +1,24 @@
-//! The straightforward walks over [`CellMesh`]'s arrays, as `locate` and `trace_into` were
-//! written before the walk index: the reference the differential tests (and the `walkprof`
-//! example) compare the library's walks against. Points must be inside the box.
-#![allow(dead_code)]
+//! The straightforward walks over [`CellMesh`](crate::mesh::CellMesh)'s arrays: what
+//! [`JointCover::locate`] and [`JointCover::trace_into`] use until the walk index
+//! (`crate::walk_index`) is worth building, and what the tests compare the indexed walks against.
+//!
+//! They make exactly the decisions of the indexed walks: the same exact orientation signs, the
+//! same floating-point crossing parameters in the same face order, the same pseudo-random face
+//! order in [`locate_cell`]. A walk here costs a few cache misses per step (the cell arrays are
+//! in construction order), but needs nothing built first, which is what a cover just built or
+//! just edited by an incremental update wants for its first few walks.
 
-use finer_jointcover::mesh::{CellKind, NONE};
-use finer_jointcover::{Crossing, JointCover, PortalId, RegionId, WalkStep};
 use finer_triangulate::predicates::{orient2d, orient3d};
 
-fn point3(c: &JointCover, p: &[f64]) -> [f64; 3] {
-    [p[0], p[1], if c.dim() == 3 { p[2] } else { 0.0 }]
-}
+use crate::cover::{JointCover, PortalId, RegionId};
+use crate::graph::Crossing;
+use crate::mesh::{CellKind, NONE};
+use crate::walk::WalkStep;
 
+/// Exact orientation of `p` against the face of cell `c` opposite corner `k`: negative when
+/// `p` is strictly beyond it.
 fn side_of_face(cover: &JointCover, c: u32, k: usize, p: &[f64; 3]) -> f64 {
-    let v = &cover.mesh.cells[c as usize];
+    let v = cover.mesh.vertices(c);
     let pt = |i: usize| &cover.mesh.points[v[i] as usize];
     if cover.mesh.dim == 2 {
         let a = pt((k + 1) % 3);
@@ -25,15 +31,16 @@ fn side_of_face(cover: &JointCover, c: u32, k: usize, p: &[f64; 3]) -> f64 {
     }
 }
 
-/// The cell a remembering stochastic walk from `hint` ends in.
-pub fn locate_cell(cover: &JointCover, p: &[f64], hint: u32) -> u32 {
-    let q = point3(cover, p);
+/// The cell a remembering stochastic walk from cell `hint` (cell 0 if out of range) to `q`
+/// ends in, and the number of cells it visited.
+pub(crate) fn locate_cell(cover: &JointCover, q: &[f64; 3], hint: u32) -> (u32, usize) {
     let n = cover.mesh.cells.len() as u32;
     let arity = cover.mesh.arity();
     let mut c = if hint < n { hint } else { 0 };
     let mut came_from = NONE;
     let mut rng = (q[0].to_bits() ^ q[1].to_bits().rotate_left(21) ^ q[2].to_bits()) as u32 | 1;
-    for _ in 0..4 * n as usize + 16 {
+    // The walk terminates with probability one; the bound only guards a broken mesh.
+    for steps in 1..4 * n as usize + 16 {
         rng ^= rng << 13;
         rng ^= rng >> 17;
         rng ^= rng << 5;
@@ -45,7 +52,7 @@ pub fn locate_cell(cover: &JointCover, p: &[f64], hint: u32) -> u32 {
             if nb == NONE || nb == came_from {
                 continue;
             }
-            if side_of_face(cover, c, k, &q) < 0.0 {
+            if side_of_face(cover, c, k, q) < 0.0 {
                 came_from = c;
                 c = nb;
                 moved = true;
@@ -53,12 +60,14 @@ pub fn locate_cell(cover: &JointCover, p: &[f64], hint: u32) -> u32 {
             }
         }
         if !moved {
-            return c;
+            return (c, steps);
         }
     }
-    c
+    (c, 4 * n as usize + 16)
 }
 
+/// Where the segment `p + t (q - p)` meets the plane of the face of cell `c` opposite corner
+/// `k` (infinite if it runs parallel to it).
 fn crossing_parameter(cover: &JointCover, c: u32, k: usize, p: &[f64; 3], dir: &[f64; 3]) -> f64 {
     let (f, n) = cover.mesh.face_array(c, k);
     let a = cover.mesh.points[f[0] as usize];
@@ -85,33 +94,17 @@ fn crossing_parameter(cover: &JointCover, c: u32, k: usize, p: &[f64; 3], dir: &
     }
 }
 
-fn push_cell(cover: &JointCover, c: u32, out: &mut Vec<WalkStep>) {
-    let step = match cover.mesh.kind[c as usize] {
-        CellKind::Free => WalkStep::Region(RegionId(cover.region_of[c as usize])),
-        CellKind::Obstacle(o) => WalkStep::Obstacle(o),
-    };
-    if out.last() != Some(&step) {
-        out.push(step);
-    }
-}
-
-/// The walk of `trace_into`: appends to `out`, returns (end cell, steps), optionally recording
-/// every cell visited in `cells`.
-pub fn trace_into(
+/// The walk of [`JointCover::trace_into`] from `p` to `q` (both inside the box) over the cell
+/// arrays: appends to `out`, returns the end cell and the number of cells visited.
+pub(crate) fn trace_into(
     cover: &JointCover,
-    p: &[f64],
-    q: &[f64],
+    p: &[f64; 3],
+    q: &[f64; 3],
     hint: u32,
     out: &mut Vec<WalkStep>,
-    mut cells: Option<&mut Vec<u32>>,
 ) -> (u32, usize) {
-    let mut c = locate_cell(cover, p, hint);
-    let p = point3(cover, p);
-    let q = point3(cover, q);
-    push_cell(cover, c, out);
-    if let Some(v) = cells.as_deref_mut() {
-        v.push(c);
-    }
+    let (mut c, _) = locate_cell(cover, p, hint);
+    cover.push_cell(c, out);
     let arity = cover.mesh.arity();
     let dir = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
     let mut steps = 1usize;
@@ -119,6 +112,9 @@ pub fn trace_into(
     let mut t_here = 0.0f64;
     let mut previous = NONE;
     loop {
+        // Faces with q strictly beyond them; leave through the one the segment meets first.
+        // The face just entered by is tried only if no other face qualifies (a degenerate walk
+        // along a face plane).
         let mut best: Option<(f64, usize)> = None;
         for pass in 0..2 {
             for k in 0..arity {
@@ -126,10 +122,10 @@ pub fn trace_into(
                 if nb == NONE || (nb == previous) != (pass == 1) {
                     continue;
                 }
-                if side_of_face(cover, c, k, &q) >= 0.0 {
+                if side_of_face(cover, c, k, q) >= 0.0 {
                     continue;
                 }
-                let t = crossing_parameter(cover, c, k, &p, &dir).max(t_here);
+                let t = crossing_parameter(cover, c, k, p, &dir).max(t_here);
                 if best.is_none_or(|(bt, _)| t < bt) {
                     best = Some((t, k));
                 }
@@ -162,9 +158,6 @@ pub fn trace_into(
         }
         previous = c;
         c = nb;
-        if let Some(v) = cells.as_deref_mut() {
-            v.push(c);
-        }
         steps += 1;
         if steps > limit {
             break;
