@@ -459,8 +459,11 @@ pub(crate) fn make_portal(mesh: &CellMesh, regions: [u32; 2], faces: Vec<(u32, u
     }
 }
 
-/// Connected components of a set of faces: two faces are connected when they share a vertex
-/// (2D) or an edge (3D).
+/// Connected components of a set of faces (of free cells) in free space: two 3D faces are
+/// connected when they share an edge inside free space ([`CellMesh::edge_is_free`]). An edge
+/// on an obstacle surface or on the box does not join them: there the shared boundary is
+/// pinched by the obstacle, and one portal on both sides of it would let a loop around the
+/// obstacle cross it in and back out, cancelling (the 3D form of the 2D rule below).
 fn face_components(mesh: &CellMesh, faces: &[(u32, u8)]) -> Vec<Vec<(u32, u8)>> {
     if mesh.dim == 2 {
         // Every 2D vertex is a boundary sample, on an obstacle: two edges meeting at a vertex
@@ -487,6 +490,9 @@ fn face_components(mesh: &CellMesh, faces: &[(u32, u8)]) -> Vec<Vec<(u32, u8)>> 
             (f[0].min(f[2]), f[0].max(f[2])),
         ];
         for key in keys {
+            if !mesh.edge_is_free(c, key.0, key.1) {
+                continue;
+            }
             match first.get(&key) {
                 Some(&j) => {
                     let (ri, rj) = (find(&mut parent, i), find(&mut parent, j));

@@ -104,20 +104,9 @@ fn edge_cycle(
     let mut previous = NONE;
     let mut steps = 0usize;
     loop {
-        let v = mesh.vertices(current);
         // The two faces containing the edge are opposite the two other vertices; leave through
         // the one we did not come in by.
-        let mut next = None;
-        for k in 0..4 {
-            if v[k] == a || v[k] == b {
-                continue;
-            }
-            let nb = mesh.neighbors[current as usize][k];
-            if previous == NONE || nb != previous {
-                next = Some((k, nb));
-                break;
-            }
-        }
+        let next = mesh.fan_step(current, previous, a, b);
         let (k, nb) = next?;
         if nb == NONE || region_of[nb as usize] == NONE {
             return None;

@@ -86,6 +86,44 @@ impl CellMesh {
         self.kind[c as usize] == CellKind::Free
     }
 
+    /// One step of a walk around edge `(a, b)` of 3D cell `current`: the face of `current`
+    /// holding the edge that does not lead back to `previous` ([`NONE`] at the start), as its
+    /// index (the opposite vertex's position) and the cell across it ([`NONE`] beyond the box).
+    pub(crate) fn fan_step(
+        &self,
+        current: u32,
+        previous: u32,
+        a: u32,
+        b: u32,
+    ) -> Option<(usize, u32)> {
+        let v = self.vertices(current);
+        (0..4)
+            .filter(|&k| v[k] != a && v[k] != b)
+            .map(|k| (k, self.neighbors[current as usize][k]))
+            .find(|&(_, nb)| previous == NONE || nb != previous)
+    }
+
+    /// Whether edge `(a, b)` of free 3D cell `c` lies in the interior of free space: the cells
+    /// around it close up and are all free (not on an obstacle surface, not on the box).
+    pub(crate) fn edge_is_free(&self, c: u32, a: u32, b: u32) -> bool {
+        let (mut current, mut previous) = (c, NONE);
+        // A fan has at most as many cells as the mesh; the bound only guards a broken one.
+        for _ in 0..self.cells.len() {
+            let Some((_, nb)) = self.fan_step(current, previous, a, b) else {
+                return false;
+            };
+            if nb == NONE || !self.is_free(nb) {
+                return false;
+            }
+            previous = current;
+            current = nb;
+            if current == c {
+                return true;
+            }
+        }
+        false
+    }
+
     /// Area (2D) or volume (3D) of cell `c`.
     pub fn measure(&self, c: u32) -> f64 {
         let v = self.vertices(c);

@@ -287,6 +287,124 @@ proptest! {
     }
 }
 
+/// Theorem `theorem:diff_path_rep` where 3D free space has a hole: a pillar spanning floor to
+/// ceiling (with a platform on its east side when `platform`) in a 10 × 8 × 4 room, covered at
+/// `resolution`. A route passing it on the south and one passing it on the north are not
+/// homotopic; a second southern route, climbing and dropping on the way, is homotopic to the
+/// first. This failed (all three homotopic) while portals were joined across edges on obstacle
+/// surfaces: a portal on both sides of a pillar edge let the loop around the pillar cross it in
+/// and back out.
+fn check_pillar_sides(pillar: [f64; 4], platform: bool, z: f64, resolution: Option<f64>) {
+    let [cx, cy, hx, hy] = pillar;
+    let mut boxes = vec![Box3 {
+        min: [cx - hx, cy - hy, 0.0],
+        max: [cx + hx, cy + hy, 4.0],
+    }];
+    if platform {
+        boxes.push(Box3 {
+            min: [cx + hx, cy - 0.3, 1.4],
+            max: [cx + hx + 1.0, cy + 0.3, 1.8],
+        });
+    }
+    let scene = Scene3 {
+        size: [10.0, 8.0, 4.0],
+        boxes,
+    };
+    let json = scene.to_json();
+    let (s, g) = (vec![1.0, cy, z], vec![9.0, cy, z]);
+    let (west, east) = (cx - hx - 0.5, cx + hx + 1.5);
+    let south = vec![s.clone(), vec![west, 0.8, z], vec![east, 0.8, z], g.clone()];
+    let north = vec![s.clone(), vec![west, 7.2, z], vec![east, 7.2, z], g.clone()];
+    let south_2 = vec![
+        s.clone(),
+        vec![west, 0.6, 3.7],
+        vec![east, 0.6, 0.2],
+        g.clone(),
+    ];
+    for p in [&south, &north, &south_2] {
+        assert!(
+            scene.path_clear(p, 0.05),
+            "{p:?} is not clear\nscene {json}"
+        );
+    }
+    let parsed = Scene::from_json_str(&json, None).unwrap_or_else(|e| panic!("{e}\n{json}"));
+    let cover = decompose(&parsed, &DecomposeOptions { resolution })
+        .unwrap_or_else(|e| panic!("{e}\n{json}"));
+    let robot = point_robot(3).unwrap();
+    let classifier = Classifier::new(&cover, &robot);
+    let [a, b, a_2] = [&south, &north, &south_2].map(|p| classify(&classifier, p, &json));
+    assert_ne!(
+        a.homotopy, b.homotopy,
+        "south and north of the pillar are homotopic at h = {}\nscene {json}",
+        cover.resolution
+    );
+    assert_eq!(
+        a.homotopy, a_2.homotopy,
+        "two southern routes are not homotopic at h = {}\nscene {json}",
+        cover.resolution
+    );
+}
+
+/// The cases of [`check_pillar_sides`] that failed before portals stopped joining across
+/// obstacle edges (found by a sweep of 40 random pillars at the default `h` and `h = 0.25`).
+#[test]
+fn routes_either_side_of_a_floor_to_ceiling_pillar_are_not_homotopic() {
+    for (pillar, platform, z) in [
+        (
+            [
+                4.301015559762102,
+                5.186410309865928,
+                0.23492517783640895,
+                0.20332382963104678,
+            ],
+            false,
+            2.8083208952038055,
+        ),
+        (
+            [
+                6.464974422258392,
+                4.794723433527814,
+                0.9650990736744713,
+                0.24452052252457765,
+            ],
+            true,
+            2.065282035929457,
+        ),
+        (
+            [
+                4.146736331172045,
+                4.0743309339158325,
+                0.5489318869986057,
+                0.3234380426616812,
+            ],
+            false,
+            0.3346089717718079,
+        ),
+    ] {
+        check_pillar_sides(pillar, platform, z, Some(0.25));
+    }
+}
+
+proptest! {
+    #![proptest_config(cases(4, 4))]
+
+    /// [`check_pillar_sides`] on random pillars at the default resolution and at fixed ones.
+    #[test]
+    fn routes_either_side_of_a_random_pillar_are_not_homotopic(seed in any::<u64>()) {
+        let mut rng = Rng::new(seed);
+        let pillar = [
+            rng.range(3.0, 7.0),
+            rng.range(2.5, 5.5),
+            rng.range(0.2, 1.0),
+            rng.range(0.2, 1.0),
+        ];
+        let platform = rng.chance(0.5);
+        let z = rng.range(0.3, 3.7);
+        let resolution = [None, Some(0.2), Some(0.25), Some(0.3)][rng.below(4)];
+        check_pillar_sides(pillar, platform, z, resolution);
+    }
+}
+
 /// The paper's Figure 1 (`two-pillars-3d`): seven routes east of the tall pillar — under and
 /// over platform-a, between the platforms, under and over platform-b, over the short pillar, and
 /// around it — are homotopic but fall into at least five classes; a route west of the tall
