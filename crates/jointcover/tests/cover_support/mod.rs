@@ -928,10 +928,21 @@ pub fn check_structure(cover: &JointCover, rel: f64) {
     check_obstacle_graph(cover);
 }
 
-/// Portals join exactly their two regions, each is connected (faces sharing a vertex in 2D, an
-/// edge in 3D), and two portals of the same pair never touch (they are whole components).
+/// Portals join exactly their two regions, each is connected in free space (2D: one edge, as
+/// every vertex is on an obstacle; 3D: faces sharing an edge inside free space, one whose cells
+/// are all free and which is not on the hull), and two portals of the same pair never touch
+/// through such an edge (they are whole components).
 fn check_portals(cover: &JointCover, stars: &Stars) {
     let mesh = &cover.mesh;
+    // Edges inside free space, from the stars alone.
+    let free_edges: BTreeSet<Key> = stars
+        .groups
+        .iter()
+        .filter(|(key, n, cells)| {
+            *n == 2 && cells.iter().all(|&c| mesh.is_free(c)) && !stars.on_hull(key)
+        })
+        .map(|(key, _, _)| *key)
+        .collect();
     let mut of_region: Vec<Vec<u32>> = vec![Vec::new(); cover.regions.len()];
     // Sub-simplex -> portals whose faces contain it (vertex in 2D, edge in 3D).
     let mut touches: BTreeMap<Key, BTreeSet<u32>> = BTreeMap::new();
@@ -971,16 +982,19 @@ fn check_portals(cover: &JointCover, stars: &Stars) {
                 }
             }
             // 2D: every vertex is on an obstacle, so a portal is one edge (no sub-faces join
-            // edges); 3D: faces sharing an edge are joined through it.
+            // edges); 3D: faces sharing an edge inside free space are joined through it.
             let subs: Vec<Key> = if cover.dim() == 2 {
                 assert_eq!(p.faces.len(), 1, "2D portal {i} has several edges");
                 Vec::new()
             } else {
-                vec![
+                [
                     key_of(&[f[0], f[1]]),
                     key_of(&[f[1], f[2]]),
                     key_of(&[f[0], f[2]]),
                 ]
+                .into_iter()
+                .filter(|key| free_edges.contains(key))
+                .collect()
             };
             for s in subs {
                 touches.entry(s).or_default().insert(i as u32);
