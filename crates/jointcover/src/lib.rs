@@ -89,15 +89,22 @@ pub struct DecomposeOptions {
 
 /// The default sampling resolution of a scene, from its smallest gap or feature `s` and its
 /// diameter `d`: `s` in 2D (obstacle edges are constrained, so the samples only shape the
-/// region boundaries, which are stable from this spacing down) and `s / 2` in 3D, kept between
-/// `d / 2000` and `d / 40`.
+/// region boundaries, which are stable from this spacing down) and in 3D the smaller of `s / 2`
+/// and the narrowest medial sheet between facing faces
+/// ([`FeatureSizes::min_sheet`](scene::FeatureSizes::min_sheet): a region narrower than the
+/// sample spacing is found or missed by chance, so halving `h` would change the labels), kept
+/// between `d / 2000` and `d / 40`.
 pub fn default_resolution(scene: &Scene) -> f64 {
     let fs = scene.feature_sizes();
     let d = fs.diameter.max(f64::MIN_POSITIVE);
     let gap = fs.min_gap.unwrap_or(d);
     let size = gap.min(fs.min_feature).max(0.0);
-    let factor = if scene.dim() == 2 { 1.0 } else { 0.5 };
-    (factor * size).clamp(d / 2000.0, d / 40.0)
+    let h = if scene.dim() == 2 {
+        size
+    } else {
+        (0.5 * size).min(fs.min_sheet.unwrap_or(f64::INFINITY))
+    };
+    h.clamp(d / 2000.0, d / 40.0)
 }
 
 /// The joint cover of a scene.

@@ -9,9 +9,10 @@
 //! are separated by the four-obstacle region is decided by the sampling at every resolution
 //! (docs/jointcover.md, "What is unstable").
 //!
-//! Not invariant yet (measured, see docs/jointcover.md): `box-room-3d` from the default `h`
-//! (second copies of some sets appear at `h / 2`; the sets themselves and `G_A` are invariant,
-//! which is tested), and `two-pillars-3d` at any of `h`, `h / 2`, `h / 4` (new sets appear).
+//! Not invariant yet (measured, see docs/jointcover.md): `box-room-3d` from `h / 2` to `h / 4`
+//! (a one-cell `{wall-x-min, wall-y-min}` sliver at the room corner's medial vertex appears
+//! when the wall grids pass through its tangent points), and `two-pillars-3d` at any of `h`,
+//! `h / 2`, `h / 4`.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -72,38 +73,28 @@ fn describe(a: &Stable, b: &Stable) -> String {
     )
 }
 
-/// The box in the room: from `h / 2` on, halving `h` keeps the labels, `G_A` and the nested
-/// portals. (From the default `h` it does not: a slab of `{floor, ceiling}` 0.14 wide beside the
-/// box, narrower than `h`, is only resolved from `h / 2` on.)
+/// The box in the room from the default `h`: halving it keeps the labels, `G_A` and the nested
+/// portals. The default resolution resolves the `{floor, ceiling}` sheet 0.14 wide between the
+/// box and `wall-x-max` (`FeatureSizes::min_sheet`); with the earlier default (`0.31`, from gaps
+/// and feature sizes only) it was missed at `h` and found at `h / 2`, and this test failed.
 #[test]
-fn box_room_3d_is_invariant_from_h_over_2_to_h_over_4() {
-    let (a, da) = stable(&cover_at("box-room-3d", 2.0));
-    let (b, db) = stable(&cover_at("box-room-3d", 4.0));
-    assert!(a == b, "h/2 against h/4: {}", describe(&a, &b));
+fn box_room_3d_is_invariant_from_the_default_h_to_h_over_2() {
+    let scene = bundled::load("box-room-3d").unwrap().unwrap();
+    let sheet = scene.feature_sizes().min_sheet.unwrap();
+    assert!((sheet - 0.1404).abs() < 1e-3, "sheet {sheet}");
+    assert!(default_resolution(&scene) <= sheet);
+    let (a, da) = stable(&cover_at("box-room-3d", 1.0));
+    let (b, db) = stable(&cover_at("box-room-3d", 2.0));
+    assert!(a == b, "h against h/2: {}", describe(&a, &b));
     // The box's four sides, its top and the room: a real structure, not an empty one.
     assert!(a.0.len() >= 40, "{} regions", a.0.len());
+    assert!(
+        a.0.contains("6,7#1"),
+        "both {{floor, ceiling}} sheets: {:?}",
+        a.0
+    );
     assert!(!a.1.is_empty());
-    eprintln!("box-room-3d: diagonal portals {da} at h/2, {db} at h/4");
-}
-
-/// The box in the room from the default `h`: `G_A` and the set of adjacency sets are already
-/// invariant; what differs are second copies (`#1`) of sets that have a region at both
-/// resolutions — the `{floor, ceiling}` slab beside the box, 0.14 wide, which `h` does not
-/// resolve, with its corners, and a second `{wall-x-min, wall-y-min}` piece.
-#[test]
-fn box_room_3d_default_h_keeps_g_a_and_the_adjacency_sets() {
-    let (a, _) = stable(&cover_at("box-room-3d", 1.0));
-    let (b, _) = stable(&cover_at("box-room-3d", 2.0));
-    assert_eq!(a.1, b.1, "G_A differs: {}", describe(&a, &b));
-    let sets = |s: &Stable| -> BTreeSet<String> {
-        s.0.iter()
-            .map(|l| l.split('#').next().unwrap_or("").to_string())
-            .collect()
-    };
-    assert_eq!(sets(&a), sets(&b), "{}", describe(&a, &b));
-    for l in a.0.symmetric_difference(&b.0) {
-        assert!(!l.ends_with("#0"), "{l}: {}", describe(&a, &b));
-    }
+    eprintln!("box-room-3d: diagonal portals {da} at h, {db} at h/2");
 }
 
 /// Three boxes, two of them 0.15 apart: labels and `G_A` are invariant from the default `h`.

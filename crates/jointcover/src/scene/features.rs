@@ -25,6 +25,10 @@ pub struct FeatureSizes {
     pub min_feature: f64,
     /// Length of the workspace box's diagonal.
     pub diameter: f64,
+    /// 3D: the narrowest medial sheet between two facing axis-aligned faces, left between the
+    /// shadows of two other obstacles on their mid-plane (`scene/sheets.rs`); `None` in 2D,
+    /// when there is none, or when the scene is too large to scan.
+    pub min_sheet: Option<f64>,
 }
 
 struct Gap {
@@ -168,7 +172,7 @@ pub(crate) fn planar(g: &Planar) -> FeatureSizes {
         }
         Some(best)
     });
-    finish(best, between, feature, g.bounds.diagonal())
+    finish(best, between, feature, g.bounds.diagonal(), None)
 }
 
 fn finish(
@@ -176,6 +180,7 @@ fn finish(
     between: Option<[ObstacleId; 2]>,
     feature: f64,
     diameter: f64,
+    min_sheet: Option<f64>,
 ) -> FeatureSizes {
     FeatureSizes {
         min_gap: best.is_finite().then_some(best),
@@ -186,6 +191,7 @@ fn finish(
             diameter
         },
         diameter,
+        min_sheet,
     }
 }
 
@@ -269,5 +275,11 @@ pub(crate) fn spatial(g: &Spatial) -> FeatureSizes {
         }
         Some(best)
     });
-    finish(best, between, feature, g.bounds.diagonal())
+    finish(
+        best,
+        between,
+        feature,
+        g.bounds.diagonal(),
+        super::sheets::min_sheet_width(g),
+    )
 }

@@ -49,6 +49,7 @@ mod meshfile;
 mod planar;
 mod poly2;
 mod shapes;
+mod sheets;
 mod spatial;
 mod sweep;
 
