@@ -480,8 +480,9 @@ fn face_components(mesh: &CellMesh, faces: &[(u32, u8)]) -> Vec<Vec<(u32, u8)>> 
         }
         x
     }
-    // Key: an edge (3D) -> first face having it.
-    let mut first: BTreeMap<(u32, u32), usize> = BTreeMap::new();
+    // Key: an edge (3D) -> the first face having it, if the edge is inside free space (its fan
+    // is walked once, by the first face that has it).
+    let mut first: BTreeMap<(u32, u32), Option<usize>> = BTreeMap::new();
     for (i, &(c, k)) in faces.iter().enumerate() {
         let (f, _) = mesh.face_array(c, k as usize);
         let keys = [
@@ -490,18 +491,17 @@ fn face_components(mesh: &CellMesh, faces: &[(u32, u8)]) -> Vec<Vec<(u32, u8)>> 
             (f[0].min(f[2]), f[0].max(f[2])),
         ];
         for key in keys {
-            if !mesh.edge_is_free(c, key.0, key.1) {
-                continue;
-            }
             match first.get(&key) {
-                Some(&j) => {
+                Some(&Some(j)) => {
                     let (ri, rj) = (find(&mut parent, i), find(&mut parent, j));
                     if ri != rj {
                         parent[ri.max(rj)] = ri.min(rj);
                     }
                 }
+                Some(None) => {}
                 None => {
-                    first.insert(key, i);
+                    let free = mesh.edge_is_free(c, key.0, key.1);
+                    first.insert(key, free.then_some(i));
                 }
             }
         }

@@ -14,6 +14,7 @@ use crate::cover::{JointCover, PortalId, RegionId};
 use crate::graph::Crossing;
 use crate::mesh::{CellKind, NONE};
 use crate::walk::WalkStep;
+use crate::walk_index::face_crossing;
 
 /// Exact orientation of `p` against the face of cell `c` opposite corner `k`: negative when
 /// `p` is strictly beyond it.
@@ -66,32 +67,12 @@ pub(crate) fn locate_cell(cover: &JointCover, q: &[f64; 3], hint: u32) -> (u32, 
     (c, 4 * n as usize + 16)
 }
 
-/// Where the segment `p + t (q - p)` meets the plane of the face of cell `c` opposite corner
-/// `k` (infinite if it runs parallel to it).
+/// Where the segment `p + t dir` meets the face of cell `c` opposite corner `k`
+/// ([`face_crossing`] of its points).
 fn crossing_parameter(cover: &JointCover, c: u32, k: usize, p: &[f64; 3], dir: &[f64; 3]) -> f64 {
     let (f, n) = cover.mesh.face_array(c, k);
-    let a = cover.mesh.points[f[0] as usize];
-    let b = cover.mesh.points[f[1] as usize];
-    let normal = if n == 2 {
-        [-(b[1] - a[1]), b[0] - a[0], 0.0]
-    } else {
-        let cpt = cover.mesh.points[f[2] as usize];
-        let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
-        let w = [cpt[0] - a[0], cpt[1] - a[1], cpt[2] - a[2]];
-        [
-            u[1] * w[2] - u[2] * w[1],
-            u[2] * w[0] - u[0] * w[2],
-            u[0] * w[1] - u[1] * w[0],
-        ]
-    };
-    let denom = normal[0] * dir[0] + normal[1] * dir[1] + normal[2] * dir[2];
-    let num = normal[0] * (a[0] - p[0]) + normal[1] * (a[1] - p[1]) + normal[2] * (a[2] - p[2]);
-    if denom == 0.0 {
-        f64::INFINITY
-    } else {
-        let t = num / denom;
-        if t.is_finite() { t } else { f64::INFINITY }
-    }
+    let pt = |i: usize| &cover.mesh.points[f[if i < n { i } else { 0 }] as usize];
+    face_crossing(cover.mesh.dim, [pt(0), pt(1), pt(2)], p, dir)
 }
 
 /// The walk of [`JointCover::trace_into`] from `p` to `q` (both inside the box) over the cell

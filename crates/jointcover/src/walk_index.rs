@@ -33,6 +33,7 @@
 use rayon::iter::{IntoParallelIterator, IntoParallelRefIterator, ParallelIterator};
 use rayon::slice::ParallelSliceMut;
 
+use finer_triangulate::order::{BITS_3D, hilbert_3d};
 use finer_triangulate::predicates::{orient2d, orient3d, sign};
 
 use crate::cover::{Portal, RegionId};
@@ -139,50 +140,6 @@ pub(crate) struct WalkIndex {
     grid: JumpGrid,
 }
 
-/// Bits per axis of the Hilbert keys.
-const HILBERT_BITS: u32 = 16;
-
-/// Position of the integer point `x` (each coordinate below `2^HILBERT_BITS`) along the 3D
-/// Hilbert curve (Skilling, "Programming the Hilbert curve", 2004).
-fn hilbert_key(mut x: [u32; 3]) -> u64 {
-    let m = 1u32 << (HILBERT_BITS - 1);
-    let mut q = m;
-    while q > 1 {
-        let p = q - 1;
-        for i in 0..3 {
-            if x[i] & q != 0 {
-                x[0] ^= p;
-            } else {
-                let t = (x[0] ^ x[i]) & p;
-                x[0] ^= t;
-                x[i] ^= t;
-            }
-        }
-        q >>= 1;
-    }
-    for i in 1..3 {
-        x[i] ^= x[i - 1];
-    }
-    let mut t = 0;
-    let mut q = m;
-    while q > 1 {
-        if x[2] & q != 0 {
-            t ^= q - 1;
-        }
-        q >>= 1;
-    }
-    for v in &mut x {
-        *v ^= t;
-    }
-    let mut key = 0u64;
-    for j in (0..HILBERT_BITS).rev() {
-        for v in &x {
-            key = (key << 1) | u64::from((v >> j) & 1);
-        }
-    }
-    key
-}
-
 /// Asks the memory system for record `r` without waiting for it (a no-op off x86-64).
 #[inline(always)]
 pub(crate) fn prefetch(cells: &[WalkCell], r: u32) {
@@ -206,7 +163,7 @@ impl WalkIndex {
     ) -> WalkIndex {
         let n = mesh.cells.len();
         let (lo, hi) = *bounds;
-        let cells_per_unit = ((1u64 << HILBERT_BITS) - 1) as f64;
+        let cells_per_unit = ((1u64 << BITS_3D) - 1) as f64;
         let quantize = |x: f64, k: usize| -> u32 {
             let extent = hi[k] - lo[k];
             if extent > 0.0 {
@@ -219,7 +176,7 @@ impl WalkIndex {
             .into_par_iter()
             .map(|c| {
                 let g = mesh.centroid(c);
-                let key = hilbert_key([quantize(g[0], 0), quantize(g[1], 1), quantize(g[2], 2)]);
+                let key = hilbert_3d([quantize(g[0], 0), quantize(g[1], 1), quantize(g[2], 2)]);
                 (key, c)
             })
             .collect();
@@ -433,27 +390,33 @@ impl WalkIndex {
                 m += 1;
             }
         }
-        let (a, b) = (f[0], f[1]);
-        let normal = if self.dim == 2 {
-            [-(b[1] - a[1]), b[0] - a[0], 0.0]
-        } else {
-            let c = f[2];
-            let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
-            let w = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
-            [
-                u[1] * w[2] - u[2] * w[1],
-                u[2] * w[0] - u[0] * w[2],
-                u[0] * w[1] - u[1] * w[0],
-            ]
-        };
-        let denom = normal[0] * dir[0] + normal[1] * dir[1] + normal[2] * dir[2];
-        let num = normal[0] * (a[0] - p[0]) + normal[1] * (a[1] - p[1]) + normal[2] * (a[2] - p[2]);
-        if denom == 0.0 {
-            f64::INFINITY
-        } else {
-            let t = num / denom;
-            if t.is_finite() { t } else { f64::INFINITY }
-        }
+        face_crossing(self.dim, f, p, dir)
+    }
+}
+
+/// Where the segment `p + t dir` meets the line (2D: through `face[0]`, `face[1]`) or plane (3D)
+/// of a face, as `t`; infinite when it runs parallel. The one formula both kinds of walk use
+/// (`crate::walk_direct` too), so that they order crossings alike.
+pub(crate) fn face_crossing(dim: usize, face: [&[f64; 3]; 3], p: &[f64; 3], dir: &[f64; 3]) -> f64 {
+    let [a, b, c] = face;
+    let normal = if dim == 2 {
+        [-(b[1] - a[1]), b[0] - a[0], 0.0]
+    } else {
+        let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+        let w = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
+        [
+            u[1] * w[2] - u[2] * w[1],
+            u[2] * w[0] - u[0] * w[2],
+            u[0] * w[1] - u[1] * w[0],
+        ]
+    };
+    let denom = normal[0] * dir[0] + normal[1] * dir[1] + normal[2] * dir[2];
+    let num = normal[0] * (a[0] - p[0]) + normal[1] * (a[1] - p[1]) + normal[2] * (a[2] - p[2]);
+    if denom == 0.0 {
+        f64::INFINITY
+    } else {
+        let t = num / denom;
+        if t.is_finite() { t } else { f64::INFINITY }
     }
 }
 
@@ -521,33 +484,6 @@ mod tests {
                 _ => {}
             }
             assert_eq!(face_signs_3d(&p, &q), expected(&p, &q), "{p:?} {q:?}");
-        }
-    }
-
-    #[test]
-    fn hilbert_keys_are_distinct_for_distinct_points() {
-        let mut seen = std::collections::BTreeSet::new();
-        for x in 0..8 {
-            for y in 0..8 {
-                for z in 0..8 {
-                    assert!(seen.insert(hilbert_key([x, y, z])));
-                }
-            }
-        }
-        // Consecutive keys of the 8³ corner cube are face neighbours (a Hilbert curve).
-        let mut by_key: Vec<(u64, [u32; 3])> = Vec::new();
-        for x in 0..8u32 {
-            for y in 0..8u32 {
-                for z in 0..8u32 {
-                    by_key.push((hilbert_key([x, y, z]), [x, y, z]));
-                }
-            }
-        }
-        by_key.sort_unstable();
-        assert_eq!(by_key.len(), 512);
-        for w in by_key.windows(2) {
-            let d: u32 = (0..3).map(|k| w[0].1[k].abs_diff(w[1].1[k])).sum();
-            assert_eq!(d, 1, "{:?} then {:?}", w[0], w[1]);
         }
     }
 }

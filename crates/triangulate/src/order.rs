@@ -119,8 +119,8 @@ fn hilbert_2d_bits(mut x: u32, mut y: u32) -> u64 {
     d
 }
 
-/// Levels of the 3D curve: 2^21 cells per axis, so that a key fills 63 bits.
-const BITS_3D: u32 = 21;
+/// Levels of the 3D curve of [`hilbert_3d`]: 2^21 cells per axis, so that a key fills 63 bits.
+pub const BITS_3D: u32 = 21;
 
 /// A state of the 3D curve's digit automaton, packed: bits 0–5 the axis permutation (two bits
 /// per transformed axis naming the raw axis it reads), bits 6–8 the axes complemented, bit 9 the
@@ -186,10 +186,11 @@ const HILBERT_3D_TABLE: [u16; 8192] = {
     table
 };
 
-/// Position on the 3D Hilbert curve of order 21 of the cell `c` (each coordinate below 2^21):
-/// the curve of Skilling's transpose method ([`hilbert_3d_bits`]), one table look-up per level.
+/// Position on the 3D Hilbert curve of order 21 of the cell `c` (each coordinate below 2^21;
+/// higher bits are ignored): the curve of Skilling's transpose method ("Programming the Hilbert
+/// curve", 2004), one table look-up per level. Consecutive positions are face-adjacent cells.
 #[inline]
-fn hilbert_3d(c: [u32; 3]) -> u64 {
+pub fn hilbert_3d(c: [u32; 3]) -> u64 {
     let mut state = HILBERT_3D_START as usize;
     let mut key = 0u64;
     let mut b = BITS_3D;
