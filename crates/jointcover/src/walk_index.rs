@@ -21,9 +21,10 @@
 //! box, so a point located from a far hint can be walked to from nearby (see
 //! [`WalkIndex::grid_start`] and `JointCover::locate_record`).
 //!
-//! The index is built by the first walk of a cover (about 2.5 s for the 5.5M tetrahedra of the
-//! 1,000-box benchmark on the 2-core sandbox, against 10 s for the decomposition) and takes
-//! 128 bytes per cell, 16 more for the face portals and 8 for translation tables (about
+//! The index is built once a cover's walks have earned it (`crate::walk`): about 1.1 s for the
+//! 5.5M tetrahedra of the 1,000-box benchmark on the 2-core sandbox, against 7–8 s for the
+//! decomposition (2.5 s before the cells were sorted by the table-driven
+//! `finer_triangulate::order::hilbert_3d`). It takes 128 bytes per cell, 16 more for the face portals and 8 for translation tables (about
 //! 840 MB there). Records of 64 bytes with corners as indices into a copy of the points (half
 //! the memory) measured about 8 % slower on that benchmark.
 //!
