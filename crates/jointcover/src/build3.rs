@@ -17,11 +17,11 @@ use crate::CoverError;
 use crate::build2::obstacle_infos;
 use crate::cover::{JointCover, Stats, assemble};
 use crate::mesh::{CellKind, CellMesh};
-use crate::sample3::{estimated_samples, owners_of, sample};
+use crate::sample3::{estimated_samples, owners_of, sample, sample_box, sample_mesh};
 use crate::scene::{Containment, ObstacleId, Scene, Spatial};
 
 /// Most refinement rounds.
-const MAX_ROUNDS: usize = 24;
+pub(crate) const MAX_ROUNDS: usize = 24;
 
 /// Decomposes a 3D scene at resolution `h`.
 pub(crate) fn decompose_spatial(
@@ -30,6 +30,30 @@ pub(crate) fn decompose_spatial(
     h: f64,
     started: std::time::Instant,
 ) -> Result<JointCover, CoverError> {
+    Ok(refine_spatial(scene, spatial, h, started, false)?.cover)
+}
+
+/// A 3D decomposition with what an incremental update needs: the refined tetrahedralization,
+/// each vertex's owners, the samples' feature edges and the refinement's fixes by round.
+pub(crate) struct Refined3 {
+    pub(crate) cover: JointCover,
+    pub(crate) mesh: DelaunayMesh3,
+    pub(crate) owners: Vec<Vec<ObstacleId>>,
+    pub(crate) features: Vec<Vec<[[f64; 3]; 2]>>,
+    pub(crate) refinement: Refinement,
+    /// Sampler of each sample point: (point, obstacle whose sampler produced it, `None` for the
+    /// box's unowned clip points).
+    pub(crate) sample_origins: Vec<([f64; 3], Option<ObstacleId>)>,
+}
+
+/// Samples, tetrahedralizes, refines and assembles; keeps the refinement's fixes when `keep`.
+pub(crate) fn refine_spatial(
+    scene: &Scene,
+    spatial: &Spatial,
+    h: f64,
+    started: std::time::Instant,
+    keep: bool,
+) -> Result<Refined3, CoverError> {
     let estimate = estimated_samples(spatial, h);
     if estimate > crate::build2::MAX_SAMPLES as f64 {
         return Err(CoverError::ResolutionTooFine {
@@ -39,17 +63,55 @@ pub(crate) fn decompose_spatial(
     }
     let mut clock = crate::cover::PhaseClock::start();
     let samples = sample(spatial, scene.walls, h);
+    let mut sample_origins = Vec::new();
+    if keep {
+        for m in &spatial.meshes {
+            sample_mesh(m, h, |x| sample_origins.push((x, Some(m.id))));
+        }
+        sample_box(spatial, scene.walls, h, |x, o| sample_origins.push((x, o)));
+    }
     clock.lap("sampling");
     let features = samples.feature_edges;
     let mut owners = samples.owners;
     let mut mesh = DelaunayMesh3::new(&samples.points)?;
     clock.lap("triangulation");
-    let all: Vec<u32> = mesh.tetrahedra().map(|(t, _)| t).collect();
-    let rounds = conform(spatial, &features, &mut mesh, &mut owners, all)?;
+    let refinement = conform(spatial, &features, &mut mesh, &mut owners, keep)?;
     clock.lap("conforming refinement");
+    let cover = finish_spatial(
+        scene,
+        spatial,
+        h,
+        &mesh,
+        &owners,
+        refinement.rounds,
+        clock,
+        started,
+    );
+    Ok(Refined3 {
+        cover,
+        mesh,
+        owners,
+        features,
+        refinement,
+        sample_origins,
+    })
+}
+
+/// The cover of a refined tetrahedralization: cells marked free or obstacle, numbered
+/// canonically (so the cover depends on the tetrahedron set only), assembled.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn finish_spatial(
+    scene: &Scene,
+    spatial: &Spatial,
+    h: f64,
+    mesh: &DelaunayMesh3,
+    owners: &[Vec<ObstacleId>],
+    rounds: usize,
+    mut clock: crate::cover::PhaseClock,
+    started: std::time::Instant,
+) -> JointCover {
     let tri = mesh.to_triangulation();
     let points: Vec<[f64; 3]> = tri.points().to_vec();
-    owners.resize(points.len(), Vec::new());
     let cells: Vec<[u32; 4]> = tri.tetrahedra().to_vec();
     let kind: Vec<CellKind> = cells
         .par_iter()
@@ -62,8 +124,12 @@ pub(crate) fn decompose_spatial(
         })
         .collect();
     clock.lap("obstacle cells");
-    let (owner_start, owner_ids) = CellMesh::pack_owners(&owners);
-    let cell_mesh = CellMesh {
+    let empty: &[ObstacleId] = &[];
+    let lists: Vec<&[ObstacleId]> = (0..points.len())
+        .map(|i| owners.get(i).map_or(empty, |l| l.as_slice()))
+        .collect();
+    let (owner_start, owner_ids) = CellMesh::pack_owners(&lists);
+    let cell_mesh = crate::canonical::canonical_spatial(CellMesh {
         dim: 3,
         points,
         cells,
@@ -71,7 +137,8 @@ pub(crate) fn decompose_spatial(
         kind,
         owner_start,
         owner_ids,
-    };
+    });
+    clock.lap("canonical numbering");
     let stats = Stats {
         seconds: 0.0,
         points: cell_mesh.points.len(),
@@ -83,7 +150,7 @@ pub(crate) fn decompose_spatial(
     let bounds = (spatial.bounds.min, spatial.bounds.max);
     let mut cover = assemble(cell_mesh, obstacle_infos(scene), h, bounds, free, stats);
     cover.stats.seconds = started.elapsed().as_secs_f64();
-    Ok(cover)
+    cover
 }
 
 fn centroid(p: &[[f64; 3]]) -> [f64; 3] {
@@ -220,54 +287,177 @@ fn free_volume(spatial: &Spatial) -> f64 {
     v
 }
 
-/// Conforming refinement from the tetrahedra `to_check`; returns the number of rounds.
+/// A ball that holds a tetrahedron's circumscribed ball (rounding allowed for): what an
+/// incremental update tests against the region an edit changes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Ball {
+    pub(crate) center: [f64; 3],
+    pub(crate) radius: f64,
+}
+
+impl Ball {
+    /// The circumscribed ball of `p`, enlarged by a rounding margin; infinite when `p` is
+    /// (nearly) flat.
+    pub(crate) fn around(p: &[[f64; 3]; 4]) -> Ball {
+        let d: [[f64; 3]; 3] =
+            std::array::from_fn(|i| std::array::from_fn(|k| p[i + 1][k] - p[0][k]));
+        let n2: [f64; 3] = std::array::from_fn(|i| d[i].iter().map(|x| x * x).sum());
+        let cross = |a: &[f64; 3], b: &[f64; 3]| {
+            [
+                a[1] * b[2] - a[2] * b[1],
+                a[2] * b[0] - a[0] * b[2],
+                a[0] * b[1] - a[1] * b[0],
+            ]
+        };
+        let c12 = cross(&d[1], &d[2]);
+        let c20 = cross(&d[2], &d[0]);
+        let c01 = cross(&d[0], &d[1]);
+        let det = d[0][0] * c12[0] + d[0][1] * c12[1] + d[0][2] * c12[2];
+        let off: [f64; 3] = std::array::from_fn(|k| {
+            (n2[0] * c12[k] + n2[1] * c20[k] + n2[2] * c01[k]) / (2.0 * det)
+        });
+        let center: [f64; 3] = std::array::from_fn(|k| p[0][k] + off[k]);
+        let radius = p.iter().map(|q| dist(q, &center)).fold(0.0f64, f64::max);
+        let scale = p.iter().flatten().map(|x| x.abs()).fold(radius, f64::max);
+        if !radius.is_finite() || !center.iter().all(|x| x.is_finite()) {
+            return Ball {
+                center: p[0],
+                radius: f64::INFINITY,
+            };
+        }
+        Ball {
+            center,
+            radius: radius * (1.0 + 1e-9) + 1e-12 * scale,
+        }
+    }
+
+    /// Whether the ball meets the box `lo..hi`.
+    pub(crate) fn meets(&self, lo: &[f64; 3], hi: &[f64; 3]) -> bool {
+        let mut d2 = 0.0;
+        for k in 0..3 {
+            let e = (lo[k] - self.center[k])
+                .max(self.center[k] - hi[k])
+                .max(0.0);
+            d2 += e * e;
+        }
+        d2.sqrt() <= self.radius
+    }
+
+    /// Whether the ball lies inside the box `lo..hi`.
+    pub(crate) fn inside(&self, lo: &[f64; 3], hi: &[f64; 3]) -> bool {
+        (0..3).all(|k| self.center[k] - self.radius > lo[k] && self.center[k] + self.radius < hi[k])
+    }
+}
+
+/// A surface point one non-conforming tetrahedron asked for.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Fix {
+    /// The tetrahedron's ball.
+    pub(crate) ball: Ball,
+    /// The point to insert.
+    pub(crate) point: [f64; 3],
+    /// The obstacle it lies on.
+    pub(crate) on: ObstacleId,
+}
+
+/// What conforming refinement did.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Refinement {
+    /// Rounds that inserted points.
+    pub(crate) rounds: usize,
+    /// Round of each vertex (0 for samples, `r + 1` for points the fixes of round `r` added),
+    /// with the obstacle a refinement point lies on (`None` for samples).
+    pub(crate) round_of: Vec<(u32, Option<ObstacleId>)>,
+    /// The fixes of each round (kept only when asked for).
+    pub(crate) fixes: Vec<Vec<Fix>>,
+}
+
+/// The fixes `tets` ask for (each a live tetrahedron of `mesh` by id).
+pub(crate) fn fixes_of(
+    spatial: &Spatial,
+    features: &[Vec<[[f64; 3]; 2]>],
+    points: &[[f64; 3]],
+    owners: &[Vec<ObstacleId>],
+    tets: &[[u32; 4]],
+) -> Vec<Fix> {
+    tets.par_iter()
+        .filter_map(|&v| {
+            // Vertices in coordinate order: what a tetrahedron asks for (and its rounded ball)
+            // depends on its four points only, not on how a tetrahedralization numbers them.
+            let mut v = v;
+            v.sort_by(|&a, &b| {
+                let (p, q) = (&points[a as usize], &points[b as usize]);
+                p[0].total_cmp(&q[0])
+                    .then(p[1].total_cmp(&q[1]))
+                    .then(p[2].total_cmp(&q[2]))
+            });
+            let pts = v.map(|i| points[i as usize]);
+            nonconforming(spatial, features, &pts, &v, owners).map(|(point, on)| Fix {
+                ball: Ball::around(&pts),
+                point,
+                on,
+            })
+        })
+        .collect()
+}
+
+/// The distinct points of `fixes` in a fixed order (lexicographic), each with the smallest
+/// obstacle any fix puts it on: what a round inserts, whatever order the fixes were found in.
+pub(crate) fn round_points(fixes: &[Fix]) -> Vec<([f64; 3], ObstacleId)> {
+    let mut points: Vec<([f64; 3], ObstacleId)> = fixes.iter().map(|f| (f.point, f.on)).collect();
+    points.sort_by(|a, b| {
+        a.0[0]
+            .total_cmp(&b.0[0])
+            .then(a.0[1].total_cmp(&b.0[1]))
+            .then(a.0[2].total_cmp(&b.0[2]))
+            .then(a.1.cmp(&b.1))
+    });
+    points.dedup_by(|a, b| a.0 == b.0);
+    points
+}
+
+/// Conforming refinement in rounds: round `r` checks the tetrahedra that are new since round
+/// `r - 1` (all of them in round 0) and inserts every point they ask for that is not yet a
+/// vertex. A tetrahedron that survives a round asks for the same point again, which is then a
+/// vertex, so round `r` inserts exactly the new points the whole of `DT(P_r)` asks for: the
+/// final point set is a function of the samples, whatever order anything is found in.
 fn conform(
     spatial: &Spatial,
     features: &[Vec<[[f64; 3]; 2]>],
     mesh: &mut DelaunayMesh3,
     owners: &mut Vec<Vec<ObstacleId>>,
-    mut to_check: Vec<u32>,
-) -> Result<usize, CoverError> {
-    let mut rounds = 0;
-    while !to_check.is_empty() && rounds < MAX_ROUNDS {
-        // Read-only checks, in parallel; the fixes are sorted below, so the result does not
-        // depend on the order they are found in.
-        let shared: &DelaunayMesh3 = mesh;
-        let shared_owners: &[Vec<ObstacleId>] = owners;
-        let mut fixes: Vec<([f64; 3], ObstacleId)> = to_check
-            .par_iter()
-            .filter_map(|&t| {
-                let v = shared.tetrahedron(t)?;
-                let pts = v.map(|i| shared.points()[i as usize]);
-                nonconforming(spatial, features, &pts, &v, shared_owners)
-            })
-            .collect();
-        if fixes.is_empty() {
-            break;
+    keep: bool,
+) -> Result<Refinement, CoverError> {
+    let mut out = Refinement {
+        round_of: vec![(0, None); mesh.points().len()],
+        ..Refinement::default()
+    };
+    let mut to_check: Vec<[u32; 4]> = mesh.tetrahedra().map(|(_, v)| v).collect();
+    for round in 0..MAX_ROUNDS {
+        let fixes = fixes_of(spatial, features, mesh.points(), owners, &to_check);
+        let points = round_points(&fixes);
+        if keep {
+            out.fixes.push(fixes);
         }
-        rounds += 1;
-        fixes.sort_by(|a, b| {
-            a.0[0]
-                .total_cmp(&b.0[0])
-                .then(a.0[1].total_cmp(&b.0[1]))
-                .then(a.0[2].total_cmp(&b.0[2]))
-        });
-        fixes.dedup_by(|a, b| a.0 == b.0);
         let mut created = Vec::new();
-        let mut inserted = 0usize;
-        for (p, on) in fixes {
-            if let Insertion3::Vertex(_) = mesh.insert(p)? {
+        for (p, on) in points {
+            if let Insertion3::Vertex(v) = mesh.insert(p)? {
                 owners.push(owners_of(spatial, &p, on));
-                inserted += 1;
+                debug_assert_eq!(v as usize, out.round_of.len());
+                out.round_of.push((round as u32 + 1, Some(on)));
                 created.extend(mesh.created());
             }
         }
-        if inserted == 0 {
+        if created.is_empty() {
             break;
         }
+        out.rounds = round + 1;
         created.sort_unstable();
         created.dedup();
-        to_check = created;
+        to_check = created
+            .into_iter()
+            .filter_map(|t| mesh.tetrahedron(t))
+            .collect();
     }
-    Ok(rounds)
+    Ok(out)
 }

@@ -1,4 +1,4 @@
-//! A numbering of a 2D cell mesh that depends on its geometry only.
+//! A numbering of a cell mesh that depends on its geometry only.
 //!
 //! A triangulation's vertex and triangle numbers come from how it was built (insertion order,
 //! slot reuse after edits). The joint cover's regions are mostly defined geometrically, but a
@@ -7,7 +7,7 @@
 //! sorted vertex numbers makes the whole cover a function of the triangle set, so an updated
 //! triangulation and a rebuilt one give the same cover.
 
-use rayon::slice::ParallelSliceMut;
+use rayon::prelude::*;
 
 use crate::mesh::{CellMesh, NONE};
 
@@ -86,6 +86,95 @@ pub(crate) fn canonical_planar_with_orders(mesh: CellMesh) -> (CellMesh, Vec<u32
         owner_ids,
     };
     (canonical, order, cell_order)
+}
+
+/// The even permutations of a tetrahedron's vertices that put its vertex `s` first, for each
+/// `s`: the rotations of the other three (even, so the orientation is kept).
+const EVEN_FROM: [[[usize; 4]; 3]; 4] = [
+    [[0, 1, 2, 3], [0, 2, 3, 1], [0, 3, 1, 2]],
+    [[1, 0, 3, 2], [1, 2, 0, 3], [1, 3, 2, 0]],
+    [[2, 0, 1, 3], [2, 1, 3, 0], [2, 3, 0, 1]],
+    [[3, 0, 2, 1], [3, 1, 0, 2], [3, 2, 1, 0]],
+];
+
+/// `mesh` (3D) with points in lexicographic order of their coordinates (points no cell uses
+/// dropped), each tetrahedron's vertices permuted evenly (orientation kept) to the smallest
+/// list, and tetrahedra in lexicographic order of their vertex lists: the 3D form of
+/// [`canonical_planar`], so the cover is a function of the tetrahedron set.
+pub(crate) fn canonical_spatial(mesh: CellMesh) -> CellMesh {
+    let n = mesh.points.len();
+    let mut used = vec![false; n];
+    for c in &mesh.cells {
+        for &v in c {
+            used[v as usize] = true;
+        }
+    }
+    let mut order: Vec<u32> = (0..n as u32).filter(|&i| used[i as usize]).collect();
+    order.par_sort_unstable_by_key(|&a| {
+        let p = &mesh.points[a as usize];
+        (
+            total_order_key(p[0]),
+            total_order_key(p[1]),
+            total_order_key(p[2]),
+        )
+    });
+    let mut rank = vec![NONE; n];
+    for (r, &i) in order.iter().enumerate() {
+        rank[i as usize] = r as u32;
+    }
+    let permuted: Vec<([u32; 4], [u32; 4])> = mesh
+        .cells
+        .par_iter()
+        .zip(&mesh.neighbors)
+        .map(|(c, nb)| {
+            let v = c.map(|x| rank[x as usize]);
+            let s = (0..4).min_by_key(|&k| v[k]).unwrap_or(0);
+            let best = EVEN_FROM[s]
+                .iter()
+                .min_by_key(|p| p.map(|k| v[k]))
+                .copied()
+                .unwrap_or([0, 1, 2, 3]);
+            (best.map(|k| v[k]), best.map(|k| nb[k]))
+        })
+        .collect();
+    let mut cell_order: Vec<u32> = (0..permuted.len() as u32).collect();
+    cell_order.par_sort_unstable_by_key(|&c| {
+        let v = permuted[c as usize].0;
+        (u128::from(v[0]) << 96)
+            | (u128::from(v[1]) << 64)
+            | (u128::from(v[2]) << 32)
+            | u128::from(v[3])
+    });
+    let mut cell_rank = vec![NONE; permuted.len()];
+    for (r, &c) in cell_order.iter().enumerate() {
+        cell_rank[c as usize] = r as u32;
+    }
+    let (cells, neighbors): (Vec<[u32; 4]>, Vec<[u32; 4]>) = cell_order
+        .par_iter()
+        .map(|&c| {
+            let (v, nb) = permuted[c as usize];
+            let nb = nb.map(|u| {
+                if u == NONE {
+                    NONE
+                } else {
+                    cell_rank[u as usize]
+                }
+            });
+            (v, nb)
+        })
+        .unzip();
+    let kind = cell_order.iter().map(|&c| mesh.kind[c as usize]).collect();
+    let owners: Vec<&[crate::scene::ObstacleId]> = order.iter().map(|&i| mesh.owners(i)).collect();
+    let (owner_start, owner_ids) = CellMesh::pack_owners(&owners);
+    CellMesh {
+        dim: 3,
+        points: order.iter().map(|&i| mesh.points[i as usize]).collect(),
+        cells,
+        neighbors,
+        kind,
+        owner_start,
+        owner_ids,
+    }
 }
 
 /// The key [`canonical_planar`] orders points by.

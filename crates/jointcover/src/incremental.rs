@@ -45,9 +45,12 @@ use crate::{CoverError, DecomposeOptions, default_resolution};
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum UpdateError {
-    /// Incremental updates are for 2D scenes.
-    #[error("incremental updates need a 2D scene")]
+    /// [`IncrementalCover2`] needs a 2D scene.
+    #[error("this incremental cover needs a 2D scene")]
     NotPlanar,
+    /// [`crate::IncrementalCover3`] needs a 3D scene.
+    #[error("this incremental cover needs a 3D scene")]
+    NotSpatial,
     /// No obstacle (polygon; walls cannot be edited) has this id.
     #[error("there is no obstacle with id {0}")]
     UnknownObstacle(u32),

@@ -28,6 +28,7 @@ mod cover;
 pub mod draw;
 mod graph;
 mod incremental;
+mod incremental3;
 pub mod label;
 pub mod mesh;
 mod numbering;
@@ -44,6 +45,7 @@ mod walk_index;
 pub use cover::{JointCover, ObstacleInfo, Portal, PortalId, Region, RegionId, Stats};
 pub use graph::{Crossing, ObstacleGraph, RegionComplex};
 pub use incremental::{IncrementalCover2, UpdateError, UpdateStats};
+pub use incremental3::{IncrementalCover3, UpdateStats3};
 pub use label::RegionLabel;
 pub use report::{
     DecompositionReport, ObstacleEntry, ObstacleGraphEntry, PortalEntry, RegionEntry, StatsEntry,

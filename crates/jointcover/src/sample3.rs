@@ -232,81 +232,129 @@ pub(crate) fn sample(spatial: &Spatial, walls: WallsMode, h: f64) -> Samples3 {
         index: HashMap::new(),
     };
     for m in &spatial.meshes {
-        let facet_list = facets(m);
-        let mut facet_of = vec![0usize; m.triangles.len()];
-        for (f, ts) in facet_list.iter().enumerate() {
-            for &t in ts {
-                facet_of[t] = f;
-            }
-        }
-        // Edges: feature edges (between facets) finer, edges inside a facet at h.
-        let mut edge_facets: HashMap<(u32, u32), Vec<usize>> = HashMap::new();
-        for (t, tri) in m.triangles.iter().enumerate() {
-            for (i, j) in [(0, 1), (1, 2), (2, 0)] {
-                let e = (tri[i].min(tri[j]), tri[i].max(tri[j]));
-                edge_facets.entry(e).or_default().push(facet_of[t]);
-            }
-        }
-        let mut edges: Vec<((u32, u32), bool)> = edge_facets
-            .into_iter()
-            .map(|(e, fs)| (e, fs.iter().any(|&f| f != fs[0])))
-            .collect();
-        edges.sort_unstable();
-        let mut features = Vec::new();
-        for ((i, j), feature) in edges {
-            let (p, q) = (m.vertices[i as usize], m.vertices[j as usize]);
-            if feature {
-                features.push([p, q]);
-            }
-            let spacing = if feature { 0.5 * h } else { h };
-            for x in edge_points(&p, &q, divisions(length(&p, &q), spacing)) {
-                b.add(x, Some(m.id));
-            }
-        }
+        let features = sample_mesh(m, h, |x| b.add(x, Some(m.id)));
         b.out.feature_edges.push(features);
-        for facet in &facet_list {
-            if let Some(c) = rectangle(m, facet) {
-                let nu = grid_divisions(length(&c[0], &c[1]), h);
-                let nv = grid_divisions(length(&c[0], &c[3]), h);
-                // Axis-parallel rectangles (boxes) get in-plane offsets; others keep the grid.
-                let axis_of = |a: &[f64; 3], b: &[f64; 3]| {
-                    let moving: Vec<usize> = (0..3).filter(|&k| a[k] != b[k]).collect();
-                    (moving.len() == 1).then(|| moving[0])
-                };
-                let axes = axis_of(&c[0], &c[1]).zip(axis_of(&c[0], &c[3]));
-                for i in 1..nu {
-                    for j in 1..nv {
-                        let (s, t) = (i as f64 / nu as f64, j as f64 / nv as f64);
-                        let mut x: [f64; 3] = std::array::from_fn(|k| {
-                            c[0][k] + s * (c[1][k] - c[0][k]) + t * (c[3][k] - c[0][k])
-                        });
-                        if let Some((u, v)) = axes {
-                            let du = length(&c[0], &c[1]) / nu as f64;
-                            let dv = length(&c[0], &c[3]) / nv as f64;
-                            x = jittered(x, u, du, v, dv);
-                        }
-                        b.add(x, Some(m.id));
+    }
+    sample_box(spatial, walls, h, |x, owner| b.add(x, owner));
+    let mut out = b.out;
+    let tol = owner_tolerance(spatial);
+    for (p, owners) in out.points.iter().zip(out.owners.iter_mut()) {
+        complete_owners(spatial, p, owners, tol);
+    }
+    out
+}
+
+/// Adds to `owners` (the obstacles whose sampler produced `p`) every obstacle whose boundary
+/// passes within `tol` of `p`, and sorts them: a sample's owners in [`sample`].
+pub(crate) fn complete_owners(
+    spatial: &Spatial,
+    p: &[f64; 3],
+    owners: &mut Vec<ObstacleId>,
+    tol: f64,
+) {
+    for o in spatial.boundaries_near(p, tol) {
+        if !owners.contains(&o) {
+            owners.push(o);
+        }
+    }
+    owners.sort_unstable();
+}
+
+/// The tolerance [`sample`] decides ownership with: `1e-9` of the scene's diameter.
+pub(crate) fn owner_tolerance(spatial: &Spatial) -> f64 {
+    1e-9 * length(&spatial.bounds.min, &spatial.bounds.max)
+}
+
+/// Samples one obstacle's surface (as [`sample`] does), passing each point to `add`; returns
+/// its feature edges.
+pub(crate) fn sample_mesh(
+    m: &crate::scene::Mesh,
+    h: f64,
+    mut add: impl FnMut([f64; 3]),
+) -> Vec<[[f64; 3]; 2]> {
+    let facet_list = facets(m);
+    let mut facet_of = vec![0usize; m.triangles.len()];
+    for (f, ts) in facet_list.iter().enumerate() {
+        for &t in ts {
+            facet_of[t] = f;
+        }
+    }
+    // Edges: feature edges (between facets) finer, edges inside a facet at h.
+    let mut edge_facets: HashMap<(u32, u32), Vec<usize>> = HashMap::new();
+    for (t, tri) in m.triangles.iter().enumerate() {
+        for (i, j) in [(0, 1), (1, 2), (2, 0)] {
+            let e = (tri[i].min(tri[j]), tri[i].max(tri[j]));
+            edge_facets.entry(e).or_default().push(facet_of[t]);
+        }
+    }
+    let mut edges: Vec<((u32, u32), bool)> = edge_facets
+        .into_iter()
+        .map(|(e, fs)| (e, fs.iter().any(|&f| f != fs[0])))
+        .collect();
+    edges.sort_unstable();
+    let mut features = Vec::new();
+    for ((i, j), feature) in edges {
+        let (p, q) = (m.vertices[i as usize], m.vertices[j as usize]);
+        if feature {
+            features.push([p, q]);
+        }
+        let spacing = if feature { 0.5 * h } else { h };
+        for x in edge_points(&p, &q, divisions(length(&p, &q), spacing)) {
+            add(x);
+        }
+    }
+    for facet in &facet_list {
+        if let Some(c) = rectangle(m, facet) {
+            let nu = grid_divisions(length(&c[0], &c[1]), h);
+            let nv = grid_divisions(length(&c[0], &c[3]), h);
+            // Axis-parallel rectangles (boxes) get in-plane offsets; others keep the grid.
+            let axis_of = |a: &[f64; 3], b: &[f64; 3]| {
+                let moving: Vec<usize> = (0..3).filter(|&k| a[k] != b[k]).collect();
+                (moving.len() == 1).then(|| moving[0])
+            };
+            let axes = axis_of(&c[0], &c[1]).zip(axis_of(&c[0], &c[3]));
+            for i in 1..nu {
+                for j in 1..nv {
+                    let (s, t) = (i as f64 / nu as f64, j as f64 / nv as f64);
+                    let mut x: [f64; 3] = std::array::from_fn(|k| {
+                        c[0][k] + s * (c[1][k] - c[0][k]) + t * (c[3][k] - c[0][k])
+                    });
+                    if let Some((u, v)) = axes {
+                        let du = length(&c[0], &c[1]) / nu as f64;
+                        let dv = length(&c[0], &c[3]) / nv as f64;
+                        x = jittered(x, u, du, v, dv);
                     }
+                    add(x);
                 }
-                continue;
             }
-            for &t in facet {
-                let [a, p, q] = m.triangle(t);
-                let n = divisions(length(&a, &p), h)
-                    .max(divisions(length(&p, &q), h))
-                    .max(divisions(length(&q, &a), h));
-                for i in 1..n {
-                    for j in 1..n - i {
-                        let (s, t) = (i as f64 / n as f64, j as f64 / n as f64);
-                        let x: [f64; 3] =
-                            std::array::from_fn(|k| a[k] + s * (p[k] - a[k]) + t * (q[k] - a[k]));
-                        b.add(x, Some(m.id));
-                    }
+            continue;
+        }
+        for &t in facet {
+            let [a, p, q] = m.triangle(t);
+            let n = divisions(length(&a, &p), h)
+                .max(divisions(length(&p, &q), h))
+                .max(divisions(length(&q, &a), h));
+            for i in 1..n {
+                for j in 1..n - i {
+                    let (s, t) = (i as f64 / n as f64, j as f64 / n as f64);
+                    let x: [f64; 3] =
+                        std::array::from_fn(|k| a[k] + s * (p[k] - a[k]) + t * (q[k] - a[k]));
+                    add(x);
                 }
             }
         }
     }
-    // The box's faces: walls, or (walls "none") unowned clip points so cells cover the box.
+    features
+}
+
+/// Samples the box's faces (as [`sample`] does): walls with their ids, or (walls `"none"`)
+/// unowned clip points so the cells cover the box.
+pub(crate) fn sample_box(
+    spatial: &Spatial,
+    walls: WallsMode,
+    h: f64,
+    mut add: impl FnMut([f64; 3], Option<ObstacleId>),
+) {
     let lo = spatial.bounds.min;
     let hi = spatial.bounds.max;
     // (min corner, max corner, normal axis, owner) of each box face.
@@ -344,28 +392,15 @@ pub(crate) fn sample(spatial: &Spatial, walls: WallsMode, h: f64) -> Samples3 {
                 } else {
                     fmin[v] + (fmax[v] - fmin[v]) * (j as f64 / nv as f64)
                 };
-                b.add(x, owner);
+                add(x, owner);
             }
         }
     }
-    let mut out = b.out;
-    let diameter = length(&lo, &hi);
-    let tol = 1e-9 * diameter;
-    for (p, owners) in out.points.iter().zip(out.owners.iter_mut()) {
-        for o in spatial.boundaries_near(p, tol) {
-            if !owners.contains(&o) {
-                owners.push(o);
-            }
-        }
-        owners.sort_unstable();
-    }
-    out
 }
 
 /// The owners of a point added during refinement, known to lie on `on`'s surface.
 pub(crate) fn owners_of(spatial: &Spatial, p: &[f64; 3], on: ObstacleId) -> Vec<ObstacleId> {
-    let diameter = length(&spatial.bounds.min, &spatial.bounds.max);
-    let mut owners = spatial.boundaries_near(p, 1e-9 * diameter);
+    let mut owners = spatial.boundaries_near(p, owner_tolerance(spatial));
     if !owners.contains(&on) {
         owners.push(on);
     }

@@ -5,7 +5,7 @@
 
 mod cover_support;
 
-use cover_support::{Scene2, Shape2, check_structure, config, scene2};
+use cover_support::{Scene2, Shape2, check_structure, config, identical, scene2};
 use finer_jointcover::{
     DecomposeOptions, IncrementalCover2, JointCover, UpdateError, decompose, scene::ObstacleId,
 };
@@ -68,57 +68,6 @@ fn same(inc: &JointCover, fresh: &JointCover) -> Result<(), TestCaseError> {
     prop_assert_eq!(a.1, b.1, "portals");
     prop_assert_eq!(a.2, b.2);
     identical(inc, fresh)
-}
-
-/// The update keeps the rebuild's canonical numbering, so everything is equal bit for bit:
-/// points, cells, neighbours, kinds, owners, the region of every cell, the portal of every
-/// face, every region and portal with its id, `S_W` and `G_A`.
-fn identical(inc: &JointCover, fresh: &JointCover) -> Result<(), TestCaseError> {
-    let (m, f) = (&inc.mesh, &fresh.mesh);
-    let bits =
-        |p: &[[f64; 3]]| -> Vec<[u64; 3]> { p.iter().map(|x| x.map(f64::to_bits)).collect() };
-    prop_assert!(bits(&m.points) == bits(&f.points), "points");
-    prop_assert!(m.cells == f.cells, "cells");
-    prop_assert!(m.neighbors == f.neighbors, "neighbours");
-    prop_assert!(m.kind == f.kind, "cell kinds");
-    prop_assert!(
-        m.owner_start == f.owner_start && m.owner_ids == f.owner_ids,
-        "owners"
-    );
-    prop_assert!(inc.region_of == fresh.region_of, "region of each cell");
-    prop_assert!(inc.face_portal == fresh.face_portal, "portal of each face");
-    prop_assert_eq!(inc.regions.len(), fresh.regions.len());
-    for (x, y) in inc.regions.iter().zip(&fresh.regions) {
-        let same = x.id == y.id
-            && x.label == y.label
-            && x.measure.to_bits() == y.measure.to_bits()
-            && x.centroid.map(f64::to_bits) == y.centroid.map(f64::to_bits)
-            && x.cells == y.cells
-            && x.contractible == y.contractible
-            && x.split == y.split
-            && x.hole == y.hole
-            && x.portals == y.portals;
-        prop_assert!(same, "region {:?} vs {:?}", x, y);
-    }
-    prop_assert_eq!(inc.portals.len(), fresh.portals.len());
-    for (x, y) in inc.portals.iter().zip(&fresh.portals) {
-        let same = x.id == y.id
-            && x.regions == y.regions
-            && x.faces == y.faces
-            && x.width.to_bits() == y.width.to_bits()
-            && x.centroid.map(f64::to_bits) == y.centroid.map(f64::to_bits);
-        prop_assert!(same, "portal {:?} vs {:?}", x, y);
-    }
-    prop_assert!(inc.complex == fresh.complex, "S_W");
-    prop_assert!(inc.obstacle_graph == fresh.obstacle_graph, "G_A");
-    // (Names differ: the generated scene files name obstacles by position.)
-    let ids = |c: &JointCover| c.obstacles.iter().map(|o| o.id).collect::<Vec<_>>();
-    prop_assert!(ids(inc) == ids(fresh), "obstacle ids");
-    prop_assert!(
-        inc.free_measure.to_bits() == fresh.free_measure.to_bits(),
-        "free measure"
-    );
-    Ok(())
 }
 
 #[derive(Debug, Clone)]

@@ -1,0 +1,798 @@
+//! Updating a 3D joint cover after obstacles move, appear or disappear, without sampling,
+//! tetrahedralizing and refining the whole scene again.
+//!
+//! A 3D cover's point set is the samples `P_0` and the conforming refinement's points: round
+//! `r` adds every new point the tetrahedra of `DT(P_r)` ask for (`crate::build3`), so each
+//! `P_{r+1}` is a function of `P_r`, and the tetrahedralization of the final set is unique
+//! (ties are broken by a perturbation that depends on coordinates only). An edit changes `P_0`
+//! only on the edited obstacles' surfaces. Round by round, a tetrahedron whose circumscribed
+//! ball misses the *zone* — the edited obstacles' boxes and every point whose membership
+//! changed so far — is a tetrahedron of both the old and the new `DT(P_r)`, new in the same
+//! round in both, and asks for the same point: its recorded fix is kept. The tetrahedra whose
+//! balls meet the zone are found in a Delaunay tetrahedralization of the points near it,
+//! enlarged until the balls of those tetrahedra and of their neighbours lie inside it (then
+//! the local ones are exactly the global ones), and asked again. The new final point set is
+//! then exactly a rebuild's; the kept tetrahedralization loses the points that went and gains
+//! the new ones, and the cover is assembled from it in the canonical numbering, so the result
+//! equals a rebuild's cover (region assembly itself still runs on the whole mesh).
+
+use std::collections::{BTreeMap, HashMap};
+
+use smallvec::SmallVec;
+
+use finer_triangulate::{DelaunayMesh3, Insertion3, NO_NEIGHBOR};
+
+use crate::build3::{
+    Ball, Fix, MAX_ROUNDS, finish_spatial, fixes_of, refine_spatial, round_points,
+};
+use crate::cover::{JointCover, PhaseClock};
+use crate::incremental::UpdateError;
+use crate::sample3::{complete_owners, owner_tolerance, owners_of, sample_mesh};
+use crate::scene::{Geometry, ObstacleId, Scene, Spatial};
+use crate::{CoverError, DecomposeOptions, default_resolution};
+
+/// What the last 3D update did, for benchmarks and tests.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct UpdateStats3 {
+    /// Obstacles (ids after the edit) whose surface was sampled again.
+    pub changed: Vec<ObstacleId>,
+    /// Obstacles of the old scene that went away or moved (ids before the edit).
+    pub changed_before: Vec<ObstacleId>,
+    /// Points removed from and inserted into the tetrahedralization.
+    pub points_removed: usize,
+    /// Points inserted.
+    pub points_inserted: usize,
+    /// Refinement rounds replayed.
+    pub rounds: usize,
+    /// Points in the local tetrahedralizations, summed over rounds and attempts.
+    pub local_points: usize,
+    /// Whether the update fell back to a full rebuild (after a failed local step).
+    pub rebuilt: bool,
+    /// Seconds spent in each step, in order.
+    pub phases: Vec<(&'static str, f64)>,
+}
+
+/// A live point of the tetrahedralization and what made it.
+#[derive(Debug, Clone, PartialEq)]
+struct PointInfo {
+    p: [f64; 3],
+    /// Its vertex id in the tetrahedralization (unused in a new point's record).
+    vertex: u32,
+    /// 0 for a sample, `r + 1` for a point round `r` of refinement added.
+    round: u32,
+    /// The obstacle a refinement point lies on.
+    on: Option<ObstacleId>,
+    /// The samplers that produced a sample (an obstacle or wall, `None` for the box's unowned
+    /// clip points).
+    origins: SmallVec<[Option<ObstacleId>; 2]>,
+}
+
+/// A 3D joint cover that follows edits of its scene (see the module documentation).
+#[derive(Debug, Clone)]
+pub struct IncrementalCover3 {
+    scene: Scene,
+    h: f64,
+    mesh: DelaunayMesh3,
+    /// Owners of each vertex id (stale for removed vertices).
+    owners: Vec<Vec<ObstacleId>>,
+    /// Feature edges of each obstacle mesh (index = id - 1).
+    features: Vec<Vec<[[f64; 3]; 2]>>,
+    /// The refinement's fixes by round.
+    fixes: Vec<Vec<Fix>>,
+    rounds: usize,
+    /// Live points by position.
+    points: HashMap<[u64; 3], PointInfo>,
+    cover: JointCover,
+    last: UpdateStats3,
+}
+
+fn key(p: &[f64; 3]) -> [u64; 3] {
+    p.map(|x| (x + 0.0).to_bits())
+}
+
+fn lex(a: &[f64; 3], b: &[f64; 3]) -> std::cmp::Ordering {
+    a[0].total_cmp(&b[0])
+        .then(a[1].total_cmp(&b[1]))
+        .then(a[2].total_cmp(&b[2]))
+}
+
+/// An axis-aligned box, grown point by point.
+#[derive(Debug, Clone, Copy)]
+struct Zone {
+    lo: [f64; 3],
+    hi: [f64; 3],
+}
+
+impl Zone {
+    fn empty() -> Self {
+        Zone {
+            lo: [f64::INFINITY; 3],
+            hi: [f64::NEG_INFINITY; 3],
+        }
+    }
+    fn is_empty(&self) -> bool {
+        (0..3).any(|k| self.lo[k] > self.hi[k])
+    }
+    fn add(&mut self, p: &[f64; 3]) {
+        for k in 0..3 {
+            self.lo[k] = self.lo[k].min(p[k]);
+            self.hi[k] = self.hi[k].max(p[k]);
+        }
+    }
+    fn contains(&self, p: &[f64; 3]) -> bool {
+        (0..3).all(|k| p[k] >= self.lo[k] && p[k] <= self.hi[k])
+    }
+    fn grown(&self, by: f64) -> Zone {
+        Zone {
+            lo: self.lo.map(|x| x - by),
+            hi: self.hi.map(|x| x + by),
+        }
+    }
+    fn meets(&self, ball: &Ball) -> bool {
+        !self.is_empty() && ball.meets(&self.lo, &self.hi)
+    }
+}
+
+impl IncrementalCover3 {
+    /// Decomposes a 3D scene, keeping what later updates need. The resolution stays fixed for
+    /// the life of the cover (the default is taken from the scene as given).
+    ///
+    /// # Errors
+    /// The scene is 2D, the resolution is bad, or the triangulation fails.
+    pub fn new(scene: &Scene, options: &DecomposeOptions) -> Result<Self, UpdateError> {
+        let started = std::time::Instant::now();
+        let Geometry::Spatial(spatial) = &scene.geometry else {
+            return Err(UpdateError::NotSpatial);
+        };
+        let h = match options.resolution {
+            Some(h) if h.is_finite() && h > 0.0 => h,
+            Some(h) => return Err(CoverError::BadResolution(h).into()),
+            None => default_resolution(scene),
+        };
+        let built = refine_spatial(scene, spatial, h, started, true)?;
+        let mut points = HashMap::with_capacity(built.mesh.points().len());
+        for (v, p) in built.mesh.points().iter().enumerate() {
+            if built.mesh.representative(v as u32) != v as u32 {
+                continue;
+            }
+            let (round, on) = built
+                .refinement
+                .round_of
+                .get(v)
+                .copied()
+                .unwrap_or((0, None));
+            points.insert(
+                key(p),
+                PointInfo {
+                    p: *p,
+                    vertex: v as u32,
+                    round,
+                    on,
+                    origins: SmallVec::new(),
+                },
+            );
+        }
+        for (x, o) in &built.sample_origins {
+            if let Some(info) = points.get_mut(&key(x))
+                && !info.origins.contains(o)
+            {
+                info.origins.push(*o);
+            }
+        }
+        Ok(IncrementalCover3 {
+            scene: scene.clone(),
+            h,
+            mesh: built.mesh,
+            owners: built.owners,
+            features: built.features,
+            fixes: built.refinement.fixes,
+            rounds: built.refinement.rounds,
+            points,
+            cover: built.cover,
+            last: UpdateStats3::default(),
+        })
+    }
+
+    /// The current cover (equal to decomposing the current scene at the same resolution).
+    pub fn cover(&self) -> &JointCover {
+        &self.cover
+    }
+
+    /// The current scene.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The resolution the cover was built with.
+    pub fn resolution(&self) -> f64 {
+        self.h
+    }
+
+    /// What the last update did.
+    pub fn last_update(&self) -> &UpdateStats3 {
+        &self.last
+    }
+
+    /// Updates the cover to `edited`: the same room (bounds, walls mode and walls) with
+    /// obstacles moved, added or removed. Obstacles are matched by name; one whose name is new
+    /// is added, one whose name is gone is removed, one whose mesh differs has changed.
+    ///
+    /// # Errors
+    /// `edited` is 2D or a different room (the cover is then unchanged), or the cover cannot
+    /// be built.
+    pub fn update(&mut self, edited: &Scene) -> Result<(), UpdateError> {
+        let Geometry::Spatial(new_spatial) = &edited.geometry else {
+            return Err(UpdateError::NotSpatial);
+        };
+        let Geometry::Spatial(old_spatial) = &self.scene.geometry else {
+            return Err(UpdateError::NotSpatial);
+        };
+        same_room(old_spatial, new_spatial, &self.scene, edited)?;
+        self.cover.forget_walks();
+        match self.update_locally(edited, new_spatial) {
+            Ok(()) => Ok(()),
+            Err(UpdateError::Cover(CoverError::Triangulation(_))) => {
+                // A local step the tetrahedralization refused: rebuild (same result).
+                let options = DecomposeOptions {
+                    resolution: Some(self.h),
+                };
+                *self = IncrementalCover3::new(edited, &options)?;
+                self.last.rebuilt = true;
+                Ok(())
+            }
+            Err(e) => Err(e),
+        }
+    }
+
+    fn update_locally(&mut self, edited: &Scene, new_spatial: &Spatial) -> Result<(), UpdateError> {
+        let started = std::time::Instant::now();
+        let mut clock = PhaseClock::start();
+        let Geometry::Spatial(old_spatial) = &self.scene.geometry else {
+            return Err(UpdateError::NotSpatial);
+        };
+        let h = self.h;
+        let tol = owner_tolerance(new_spatial);
+        // 1. Which obstacles changed, and the old ids' new ids.
+        let new_by_name: BTreeMap<&str, usize> = new_spatial
+            .meshes
+            .iter()
+            .enumerate()
+            .map(|(i, m)| (m.name.as_str(), i))
+            .collect();
+        let old_by_name: BTreeMap<&str, usize> = old_spatial
+            .meshes
+            .iter()
+            .enumerate()
+            .map(|(i, m)| (m.name.as_str(), i))
+            .collect();
+        let same_mesh = |a: &crate::scene::Mesh, b: &crate::scene::Mesh| {
+            a.vertices == b.vertices && a.triangles == b.triangles && a.shape == b.shape
+        };
+        let changed_before: Vec<ObstacleId> = old_spatial
+            .meshes
+            .iter()
+            .filter(|m| {
+                new_by_name
+                    .get(m.name.as_str())
+                    .is_none_or(|&i| !same_mesh(m, &new_spatial.meshes[i]))
+            })
+            .map(|m| m.id)
+            .collect();
+        let changed: Vec<ObstacleId> = new_spatial
+            .meshes
+            .iter()
+            .filter(|m| {
+                old_by_name
+                    .get(m.name.as_str())
+                    .is_none_or(|&i| !same_mesh(m, &old_spatial.meshes[i]))
+            })
+            .map(|m| m.id)
+            .collect();
+        let old_count = old_spatial.obstacle_count();
+        let id_map: Vec<Option<ObstacleId>> = (0..=old_count as u32)
+            .map(|i| {
+                let name = old_spatial.name(ObstacleId(i))?;
+                edited.id_of(name)
+            })
+            .collect();
+        let remap = |o: ObstacleId| id_map.get(o.0 as usize).copied().flatten();
+        // The zone: the changed obstacles' boxes, before and after.
+        let mut zone = Zone::empty();
+        for &o in &changed_before {
+            for v in old_spatial.mesh(o).map_or(&[][..], |m| &m.vertices[..]) {
+                zone.add(v);
+            }
+        }
+        for &o in &changed {
+            for v in new_spatial.mesh(o).map_or(&[][..], |m| &m.vertices[..]) {
+                zone.add(v);
+            }
+        }
+        let owner_zone = zone.grown(4.0 * tol);
+        zone = clamp(owner_zone, new_spatial);
+        clock.lap("scene diff");
+
+        // 2. The new samples: the changed obstacles' old samples go, their new ones come.
+        //    `next` holds every point whose record differs from the old one (`None`: gone).
+        let mut next: HashMap<[u64; 3], Option<PointInfo>> = HashMap::new();
+        let mut touched: Vec<[u64; 3]> = self
+            .points
+            .iter()
+            .filter(|(_, info)| {
+                info.origins
+                    .iter()
+                    .any(|o| o.is_some_and(|o| changed_before.contains(&o)))
+            })
+            .map(|(k, _)| *k)
+            .collect();
+        touched.sort_unstable();
+        for k in touched {
+            let Some(info) = self.points.get(&k) else {
+                continue;
+            };
+            let mut info = info.clone();
+            info.origins
+                .retain(|o| !o.is_some_and(|o| changed_before.contains(&o)));
+            if info.origins.is_empty() && info.round == 0 {
+                next.insert(k, None);
+            } else {
+                next.insert(k, Some(info));
+            }
+        }
+        // Old ids to new ids in everything kept.
+        for info in self.points.values_mut() {
+            info.origins = info
+                .origins
+                .iter()
+                .filter_map(|o| match o {
+                    None => Some(None),
+                    Some(o) => remap(*o).map(Some),
+                })
+                .collect();
+            info.on = info.on.and_then(remap);
+        }
+        for slot in next.values_mut().flatten() {
+            slot.origins = slot
+                .origins
+                .iter()
+                .filter_map(|o| match o {
+                    None => Some(None),
+                    Some(o) => remap(*o).map(Some),
+                })
+                .collect();
+            slot.on = slot.on.and_then(remap);
+        }
+        for list in &mut self.owners {
+            list.retain_mut(|o| match remap(*o) {
+                Some(n) => {
+                    *o = n;
+                    true
+                }
+                None => false,
+            });
+        }
+        let mut fixes = std::mem::take(&mut self.fixes);
+        for round in &mut fixes {
+            for f in round.iter_mut() {
+                match remap(f.on) {
+                    Some(n) => f.on = n,
+                    // On a removed obstacle: its ball meets the zone, so it is asked again.
+                    None => f.ball.radius = f64::INFINITY,
+                }
+            }
+        }
+        let mut features: Vec<Vec<[[f64; 3]; 2]>> = Vec::with_capacity(new_spatial.meshes.len());
+        for m in &new_spatial.meshes {
+            let old = old_by_name.get(m.name.as_str()).copied();
+            let keep = old.is_some_and(|i| same_mesh(&old_spatial.meshes[i], m));
+            match old {
+                Some(i) if keep => features.push(self.features.get(i).cloned().unwrap_or_default()),
+                _ => {
+                    let points = &self.points;
+                    let next_ref = &mut next;
+                    let f = sample_mesh(m, h, |x| {
+                        let k = key(&x);
+                        let entry = next_ref.entry(k).or_insert_with(|| points.get(&k).cloned());
+                        let info = entry.get_or_insert_with(|| PointInfo {
+                            p: x,
+                            vertex: u32::MAX,
+                            round: 0,
+                            on: None,
+                            origins: SmallVec::new(),
+                        });
+                        info.round = 0;
+                        info.on = None;
+                        if !info.origins.contains(&Some(m.id)) {
+                            info.origins.push(Some(m.id));
+                        }
+                    });
+                    features.push(f);
+                }
+            }
+        }
+        // Drop records equal to the old ones.
+        next.retain(|k, v| self.points.get(k) != v.as_ref());
+        clock.lap("sampling");
+
+        // 3. Refinement replayed round by round.
+        let mut stats = UpdateStats3 {
+            changed: changed.clone(),
+            changed_before: changed_before.clone(),
+            ..UpdateStats3::default()
+        };
+        let mut new_fixes: Vec<Vec<Fix>> = Vec::new();
+        let mut rounds = 0;
+        let mut owner_cache: HashMap<[u64; 3], Vec<ObstacleId>> = HashMap::new();
+        for round in 0..MAX_ROUNDS {
+            for info in next.iter().filter_map(|(_, v)| v.as_ref()) {
+                zone.add(&info.p);
+            }
+            for k in next.keys() {
+                if let Some(info) = self.points.get(k) {
+                    zone.add(&info.p);
+                }
+            }
+            zone = clamp(zone, new_spatial);
+            let old = fixes.get(round).map_or(&[][..], |f| &f[..]);
+            let (mut kept, dropped): (Vec<Fix>, Vec<Fix>) =
+                old.iter().partition(|f| !zone.meets(&f.ball));
+            if !zone.is_empty() {
+                let asked = self.local_fixes(
+                    round as u32,
+                    &zone,
+                    new_spatial,
+                    &features,
+                    &next,
+                    &owner_zone,
+                    &mut owner_cache,
+                    &mut stats,
+                )?;
+                kept.extend(asked);
+            }
+            let wanted = round_points(&kept);
+            let mut added = Vec::new();
+            for (p, on) in &wanted {
+                let k = key(p);
+                let now = match next.get(&k) {
+                    Some(v) => v.as_ref().map(|i| i.round),
+                    None => self.points.get(&k).map(|i| i.round),
+                };
+                if now.is_some_and(|r| r <= round as u32) {
+                    continue;
+                }
+                added.push(k);
+                let info = PointInfo {
+                    p: *p,
+                    vertex: self.points.get(&k).map_or(u32::MAX, |i| i.vertex),
+                    round: round as u32 + 1,
+                    on: Some(*on),
+                    origins: SmallVec::new(),
+                };
+                if self.points.get(&k) == Some(&info) {
+                    next.remove(&k);
+                } else {
+                    next.insert(k, Some(info));
+                }
+            }
+            // Old points of this round that no fix asks for any more.
+            added.sort_unstable();
+            for f in &dropped {
+                let k = key(&f.point);
+                if added.binary_search(&k).is_ok() || next.contains_key(&k) {
+                    continue;
+                }
+                if self
+                    .points
+                    .get(&k)
+                    .is_some_and(|i| i.round == round as u32 + 1)
+                {
+                    next.insert(k, None);
+                }
+            }
+            new_fixes.push(kept);
+            if added.is_empty() {
+                break;
+            }
+            rounds = round + 1;
+        }
+        // Old refinement points of rounds the new refinement did not reach.
+        let mut late: Vec<[u64; 3]> = self
+            .points
+            .iter()
+            .filter(|(k, i)| i.round as usize > rounds && !next.contains_key(*k))
+            .map(|(k, _)| *k)
+            .collect();
+        late.sort_unstable();
+        for k in late {
+            next.insert(k, None);
+        }
+        stats.rounds = new_fixes.len();
+        clock.lap("conforming refinement");
+
+        // 4. The tetrahedralization: points that went, then points that came.
+        let mut changes: Vec<([u64; 3], Option<PointInfo>)> = next.into_iter().collect();
+        changes.sort_by_key(|(k, _)| *k);
+        for (k, info) in &changes {
+            if info.is_none()
+                && let Some(old) = self.points.remove(k)
+            {
+                self.mesh.remove(old.vertex).map_err(CoverError::from)?;
+                stats.points_removed += 1;
+            }
+        }
+        let changed_keys: Vec<[u64; 3]> = changes.iter().map(|(k, _)| *k).collect();
+        for (k, info) in changes {
+            let Some(mut info) = info else { continue };
+            match self.points.get(&k) {
+                Some(old) => info.vertex = old.vertex,
+                None => {
+                    match self.mesh.insert(info.p).map_err(CoverError::from)? {
+                        Insertion3::Vertex(v) | Insertion3::Duplicate(v) => info.vertex = v,
+                    }
+                    stats.points_inserted += 1;
+                }
+            }
+            self.points.insert(k, info);
+        }
+        // Owners near the changed obstacles and of every changed point, again.
+        self.owners.resize(self.mesh.points().len(), Vec::new());
+        let mut near: Vec<&PointInfo> = self
+            .points
+            .iter()
+            .filter(|(k, i)| owner_zone.contains(&i.p) || changed_keys.binary_search(k).is_ok())
+            .map(|(_, i)| i)
+            .collect();
+        near.sort_by(|a, b| lex(&a.p, &b.p));
+        for info in near {
+            self.owners[info.vertex as usize] = owners_now(new_spatial, info, tol);
+        }
+        clock.lap("tetrahedralization edit");
+        self.fixes = new_fixes;
+        self.features = features;
+        self.rounds = rounds;
+        self.scene = edited.clone();
+        let Geometry::Spatial(spatial) = &self.scene.geometry else {
+            return Err(UpdateError::NotSpatial);
+        };
+        let before = clock.phases.clone();
+        self.cover = finish_spatial(
+            &self.scene,
+            spatial,
+            h,
+            &self.mesh,
+            &self.owners,
+            rounds,
+            PhaseClock::start(),
+            started,
+        );
+        stats.phases = before;
+        stats.phases.extend(self.cover.stats.phases.iter().cloned());
+        self.last = stats;
+        Ok(())
+    }
+
+    /// The fixes the tetrahedra of the new `DT(P_round)` whose balls meet `zone` ask for (only
+    /// those new in this round), from a local tetrahedralization of the points around the
+    /// zone that is enlarged until it holds all of them and their neighbours.
+    #[allow(clippy::too_many_arguments)]
+    fn local_fixes(
+        &self,
+        round: u32,
+        zone: &Zone,
+        spatial: &Spatial,
+        features: &[Vec<[[f64; 3]; 2]>],
+        next: &HashMap<[u64; 3], Option<PointInfo>>,
+        owner_zone: &Zone,
+        owner_cache: &mut HashMap<[u64; 3], Vec<ObstacleId>>,
+        stats: &mut UpdateStats3,
+    ) -> Result<Vec<Fix>, UpdateError> {
+        let tol = owner_tolerance(spatial);
+        let bounds = &spatial.bounds;
+        let mut margin = 4.0 * self.h;
+        loop {
+            let reach = clamp(zone.grown(margin), spatial);
+            let whole =
+                (0..3).all(|k| reach.lo[k] <= bounds.min[k] && reach.hi[k] >= bounds.max[k]);
+            let mut local: Vec<&PointInfo> = self
+                .points
+                .iter()
+                .filter(|(k, i)| reach.contains(&i.p) && !next.contains_key(*k))
+                .map(|(_, i)| i)
+                .chain(next.values().flatten().filter(|i| reach.contains(&i.p)))
+                .filter(|i| i.round <= round)
+                .collect();
+            local.sort_by(|a, b| lex(&a.p, &b.p));
+            stats.local_points += local.len();
+            let pts: Vec<[f64; 3]> = local.iter().map(|i| i.p).collect();
+            let mesh = match DelaunayMesh3::new(&pts) {
+                Ok(m) => m,
+                Err(e) if whole => return Err(CoverError::from(e).into()),
+                Err(_) => {
+                    margin *= 2.0;
+                    continue;
+                }
+            };
+            // Sides of the reach on the room's boundary hold no points beyond them.
+            let check_lo: [f64; 3] = std::array::from_fn(|k| {
+                if reach.lo[k] <= bounds.min[k] {
+                    f64::NEG_INFINITY
+                } else {
+                    reach.lo[k]
+                }
+            });
+            let check_hi: [f64; 3] = std::array::from_fn(|k| {
+                if reach.hi[k] >= bounds.max[k] {
+                    f64::INFINITY
+                } else {
+                    reach.hi[k]
+                }
+            });
+            let ball_of = |v: &[u32; 4]| Ball::around(&v.map(|i| pts[i as usize]));
+            let on_room_boundary = |f: [[f64; 3]; 3]| {
+                (0..3).any(|k| {
+                    f.iter().all(|p| p[k] == bounds.min[k])
+                        || f.iter().all(|p| p[k] == bounds.max[k])
+                })
+            };
+            let mut closed = true;
+            let mut affected: Vec<[u32; 4]> = Vec::new();
+            if !whole {
+                for (t, f) in mesh.hull_facets() {
+                    let Some(v) = mesh.tetrahedron(t) else {
+                        continue;
+                    };
+                    let face = facet(&v, f as usize).map(|i| pts[i as usize]);
+                    if !on_room_boundary(face)
+                        && beyond_meets(&face, &pts[v[f as usize] as usize], zone)
+                    {
+                        closed = false;
+                        break;
+                    }
+                }
+            }
+            if closed {
+                for (t, v) in mesh.tetrahedra() {
+                    let ball = ball_of(&v);
+                    if !zone.meets(&ball) {
+                        continue;
+                    }
+                    if !whole {
+                        if !ball.inside(&check_lo, &check_hi) {
+                            closed = false;
+                            break;
+                        }
+                        let neighbours = mesh.neighbors(t).unwrap_or([NO_NEIGHBOR; 4]);
+                        for (k, &n) in neighbours.iter().enumerate() {
+                            let ok = if n == NO_NEIGHBOR {
+                                on_room_boundary(facet(&v, k).map(|i| pts[i as usize]))
+                            } else {
+                                mesh.tetrahedron(n)
+                                    .is_some_and(|w| ball_of(&w).inside(&check_lo, &check_hi))
+                            };
+                            if !ok {
+                                closed = false;
+                                break;
+                            }
+                        }
+                        if !closed {
+                            break;
+                        }
+                    }
+                    if round == 0 || v.iter().any(|&i| local[i as usize].round == round) {
+                        affected.push(v);
+                    }
+                }
+            }
+            if !closed {
+                margin *= 2.0;
+                continue;
+            }
+            let owners: Vec<Vec<ObstacleId>> = local
+                .iter()
+                .map(|i| {
+                    if owner_zone.contains(&i.p) || i.vertex == u32::MAX {
+                        owner_cache
+                            .entry(key(&i.p))
+                            .or_insert_with(|| owners_now(spatial, i, tol))
+                            .clone()
+                    } else {
+                        self.owners
+                            .get(i.vertex as usize)
+                            .cloned()
+                            .unwrap_or_default()
+                    }
+                })
+                .collect();
+            return Ok(fixes_of(spatial, features, &pts, &owners, &affected));
+        }
+    }
+}
+
+/// The owners a point has in `spatial`: a sample's samplers and every boundary through it; a
+/// refinement point's obstacle and every boundary through it.
+fn owners_now(spatial: &Spatial, info: &PointInfo, tol: f64) -> Vec<ObstacleId> {
+    match info.on {
+        Some(on) if info.round > 0 => owners_of(spatial, &info.p, on),
+        _ => {
+            let mut list: Vec<ObstacleId> = info.origins.iter().flatten().copied().collect();
+            complete_owners(spatial, &info.p, &mut list, tol);
+            list
+        }
+    }
+}
+
+/// The facet of tetrahedron `v` opposite its vertex `k`.
+fn facet(v: &[u32; 4], k: usize) -> [u32; 3] {
+    std::array::from_fn(|i| v[if i < k { i } else { i + 1 }])
+}
+
+/// Whether the open half-space beyond `face` (away from `inner`) meets the box `zone`
+/// (rounding counted as meeting).
+fn beyond_meets(face: &[[f64; 3]; 3], inner: &[f64; 3], zone: &Zone) -> bool {
+    let d1: [f64; 3] = std::array::from_fn(|k| face[1][k] - face[0][k]);
+    let d2: [f64; 3] = std::array::from_fn(|k| face[2][k] - face[0][k]);
+    let n = [
+        d1[1] * d2[2] - d1[2] * d2[1],
+        d1[2] * d2[0] - d1[0] * d2[2],
+        d1[0] * d2[1] - d1[1] * d2[0],
+    ];
+    let side = |p: &[f64; 3]| (0..3).map(|k| n[k] * (p[k] - face[0][k])).sum::<f64>();
+    let inward = side(inner);
+    let scale = n.iter().map(|x| x.abs()).sum::<f64>()
+        * (0..3)
+            .map(|k| (zone.hi[k] - zone.lo[k]).abs() + (inner[k] - face[0][k]).abs())
+            .sum::<f64>();
+    (0..8).any(|c| {
+        let corner: [f64; 3] = std::array::from_fn(|k| {
+            if c >> k & 1 == 1 {
+                zone.hi[k]
+            } else {
+                zone.lo[k]
+            }
+        });
+        let s = side(&corner);
+        // Beyond: opposite sign to the inner vertex, or too close to call.
+        s * inward.signum() < 1e-12 * scale
+    })
+}
+
+fn clamp(z: Zone, spatial: &Spatial) -> Zone {
+    if z.is_empty() {
+        return z;
+    }
+    Zone {
+        lo: std::array::from_fn(|k| z.lo[k].max(spatial.bounds.min[k])),
+        hi: std::array::from_fn(|k| z.hi[k].min(spatial.bounds.max[k])),
+    }
+}
+
+/// Refuses an edit that changes the room itself.
+fn same_room(
+    old: &Spatial,
+    new: &Spatial,
+    old_scene: &Scene,
+    new_scene: &Scene,
+) -> Result<(), UpdateError> {
+    if old.bounds.min != new.bounds.min || old.bounds.max != new.bounds.max {
+        return Err(UpdateError::Rejected(
+            "the edited scene has other bounds; decompose it afresh".into(),
+        ));
+    }
+    if old_scene.walls != new_scene.walls {
+        return Err(UpdateError::Rejected(
+            "the edited scene has another walls mode; decompose it afresh".into(),
+        ));
+    }
+    let walls = |s: &Spatial| -> Vec<(String, [f64; 3], [f64; 3])> {
+        s.walls
+            .iter()
+            .map(|w| (w.name.clone(), w.min, w.max))
+            .collect()
+    };
+    if walls(old) != walls(new) {
+        return Err(UpdateError::Rejected(
+            "the edited scene has other walls; decompose it afresh".into(),
+        ));
+    }
+    Ok(())
+}

@@ -1,0 +1,218 @@
+//! The incremental 3D cover equals a rebuild after every edit — moving, adding and removing
+//! boxes in random rooms (walls split, single and none; boxes on the floor and against the
+//! walls) — bit for bit, and refuses edits that change the room.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+mod cover_support;
+
+use cover_support::{CELL3, config, identical, scene3_with};
+use finer_jointcover::scene::{ObstacleId, Scene};
+use finer_jointcover::{DecomposeOptions, IncrementalCover3, UpdateError, decompose};
+use proptest::prelude::*;
+
+/// A room of named boxes (names stay with their boxes across edits).
+#[derive(Debug, Clone)]
+struct Room {
+    size: [f64; 3],
+    walls: &'static str,
+    boxes: Vec<(String, [f64; 3], [f64; 3])>,
+}
+
+impl Room {
+    fn json(&self) -> String {
+        let obstacles: Vec<String> = self
+            .boxes
+            .iter()
+            .map(|(name, lo, hi)| {
+                format!(
+                    r#"{{"name": "{name}", "box": {{"min": [{:?}, {:?}, {:?}], "max": [{:?}, {:?}, {:?}]}}}}"#,
+                    lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]
+                )
+            })
+            .collect();
+        format!(
+            r#"{{"format": "finer-scene/1", "dim": 3, "bounds": {{"min": [0, 0, 0], "max": [{:?}, {:?}, {:?}]}},
+               "walls": "{}", "obstacles": [{}]}}"#,
+            self.size[0],
+            self.size[1],
+            self.size[2],
+            self.walls,
+            obstacles.join(",\n")
+        )
+    }
+
+    fn scene(&self) -> Result<Scene, String> {
+        Scene::from_json_str(&self.json(), None).map_err(|e| e.to_string())
+    }
+}
+
+#[derive(Debug, Clone)]
+enum Edit {
+    /// Move box (index picked from the fraction) by a delta.
+    Move(f64, [f64; 3]),
+    /// Add a box in a grid cell with margins.
+    Add(usize, [f64; 3]),
+    /// Remove box (index picked from the fraction).
+    Remove(f64),
+}
+
+fn edit() -> impl Strategy<Value = Edit> {
+    prop_oneof![
+        3 => (0.0..1.0f64, [-0.3..0.3f64, -0.3..0.3f64, -0.2..0.2f64]).prop_map(|(f, d)| Edit::Move(f, d)),
+        1 => (0..8usize, [0.25..0.6f64, 0.25..0.6f64, 0.2..0.5f64]).prop_map(|(c, m)| Edit::Add(c, m)),
+        1 => (0.0..1.0f64).prop_map(Edit::Remove),
+    ]
+}
+
+fn pick(f: f64, n: usize) -> usize {
+    ((f * n as f64) as usize).min(n.saturating_sub(1))
+}
+
+/// The room after `e`, or `None` when the edit does not apply (nothing to move or remove).
+fn apply(room: &Room, e: &Edit, serial: usize) -> Option<Room> {
+    let mut next = room.clone();
+    match *e {
+        Edit::Move(f, d) => {
+            if room.boxes.is_empty() {
+                return None;
+            }
+            let b = &mut next.boxes[pick(f, room.boxes.len())];
+            for k in 0..3 {
+                b.1[k] += d[k];
+                b.2[k] += d[k];
+            }
+        }
+        Edit::Add(cell, m) => {
+            let c = [cell % 2, (cell / 2) % 2, cell / 4];
+            let lo: [f64; 3] = std::array::from_fn(|k| c[k] as f64 * CELL3[k] + m[k]);
+            let hi: [f64; 3] = std::array::from_fn(|k| (c[k] + 1) as f64 * CELL3[k] - m[k]);
+            next.boxes.push((format!("added{serial}"), lo, hi));
+        }
+        Edit::Remove(f) => {
+            if room.boxes.is_empty() {
+                return None;
+            }
+            next.boxes.remove(pick(f, room.boxes.len()));
+        }
+    }
+    Some(next)
+}
+
+const H: f64 = 0.3;
+
+fn options() -> DecomposeOptions {
+    DecomposeOptions {
+        resolution: Some(H),
+    }
+}
+
+proptest! {
+    #![proptest_config(config(12))]
+
+    #[test]
+    fn every_edit_gives_the_rebuilt_cover(
+        s in scene3_with(false),
+        edits in prop::collection::vec(edit(), 1..4),
+    ) {
+        let mut room = Room {
+            size: s.size,
+            walls: s.walls,
+            boxes: s
+                .boxes
+                .iter()
+                .enumerate()
+                .map(|(i, (lo, hi))| (format!("b{}", i + 1), *lo, *hi))
+                .collect(),
+        };
+        let mut inc = IncrementalCover3::new(&room.scene().unwrap(), &options()).unwrap();
+        for (serial, e) in edits.iter().enumerate() {
+            let Some(next) = apply(&room, e, serial) else { continue };
+            // Edits the loader refuses (overlap, outside the bounds) are not updates.
+            let Ok(scene) = next.scene() else { continue };
+            inc.update(&scene).unwrap();
+            let fresh = decompose(&scene, &options()).unwrap();
+            identical(inc.cover(), &fresh)?;
+            prop_assert_eq!(
+                inc.cover().stats.refinement_rounds,
+                fresh.stats.refinement_rounds
+            );
+            room = next;
+        }
+    }
+}
+
+/// Two pillars and a platform: a move that changes how the platform's sheet meets a pillar,
+/// then a removal (renumbering the walls) and an addition, each equal to a rebuild; a move
+/// replays only a small part of the refinement.
+#[test]
+fn edits_of_a_room_with_pillars_give_the_rebuilt_cover() {
+    let mut room = Room {
+        size: [6.0, 4.0, 3.0],
+        walls: "split",
+        boxes: vec![
+            ("pillar-a".into(), [1.0, 1.0, 0.0], [1.6, 1.6, 3.0]),
+            ("pillar-b".into(), [4.0, 2.0, 0.0], [4.6, 2.6, 2.2]),
+            ("platform".into(), [2.0, 0.5, 1.0], [3.4, 1.5, 1.3]),
+        ],
+    };
+    let mut inc = IncrementalCover3::new(&room.scene().unwrap(), &options()).unwrap();
+    let total = inc.cover().stats.points;
+    let steps = [
+        Edit::Move(0.9, [0.35, 0.6, 0.2]),
+        Edit::Remove(0.0),
+        Edit::Add(1, [0.3, 0.3, 0.3]),
+    ];
+    for (serial, e) in steps.iter().enumerate() {
+        room = apply(&room, e, serial).unwrap();
+        let scene = room.scene().unwrap();
+        inc.update(&scene).unwrap();
+        let stats = inc.last_update().clone();
+        assert!(!stats.rebuilt, "step {serial} fell back to a rebuild");
+        let fresh = decompose(&scene, &options()).unwrap();
+        identical(inc.cover(), &fresh).unwrap();
+        if serial == 0 {
+            assert_eq!(stats.changed, vec![ObstacleId(3)]);
+            assert!(
+                stats.points_removed + stats.points_inserted < total / 2,
+                "a move changed {} + {} of {total} points",
+                stats.points_removed,
+                stats.points_inserted
+            );
+        }
+    }
+}
+
+#[test]
+fn an_edit_of_the_room_itself_is_refused_and_changes_nothing() {
+    let room = Room {
+        size: [4.0, 4.0, 3.0],
+        walls: "split",
+        boxes: vec![("b".into(), [1.0, 1.0, 0.0], [2.0, 2.0, 1.0])],
+    };
+    let mut inc = IncrementalCover3::new(&room.scene().unwrap(), &options()).unwrap();
+    let before = inc.cover().mesh.cells.clone();
+    let mut bigger = room.clone();
+    bigger.size = [5.0, 4.0, 3.0];
+    assert!(matches!(
+        inc.update(&bigger.scene().unwrap()),
+        Err(UpdateError::Rejected(_))
+    ));
+    let mut other_walls = room.clone();
+    other_walls.walls = "single";
+    assert!(matches!(
+        inc.update(&other_walls.scene().unwrap()),
+        Err(UpdateError::Rejected(_))
+    ));
+    assert_eq!(inc.cover().mesh.cells, before);
+    let planar = Scene::from_json_str(
+        r#"{"format": "finer-scene/1", "dim": 2, "bounds": {"min": [0, 0], "max": [4, 4]},
+            "walls": "split", "obstacles": [{"name": "p", "box": {"min": [1, 1], "max": [2, 2]}}]}"#,
+        None,
+    )
+    .unwrap();
+    assert!(matches!(inc.update(&planar), Err(UpdateError::NotSpatial)));
+    assert!(matches!(
+        IncrementalCover3::new(&planar, &options()),
+        Err(UpdateError::NotSpatial)
+    ));
+}
