@@ -424,7 +424,7 @@ impl IncrementalCover3 {
         let mut rounds = 0;
         let mut owner_cache: HashMap<[u64; 3], Vec<ObstacleId>> = HashMap::new();
         for round in 0..MAX_ROUNDS {
-            for info in next.iter().filter_map(|(_, v)| v.as_ref()) {
+            for info in next.values().flatten() {
                 zone.add(&info.p);
             }
             for k in next.keys() {
