@@ -17,7 +17,9 @@ use crate::CoverError;
 use crate::build2::obstacle_infos;
 use crate::cover::{JointCover, Stats, assemble};
 use crate::mesh::{CellKind, CellMesh};
-use crate::sample3::{estimated_samples, owners_of, sample, sample_box, sample_mesh};
+use crate::sample3::{
+    edge_crossings, estimated_samples, owner_tolerance, owners_of, sample, sample_box, sample_mesh,
+};
 use crate::scene::{Containment, ObstacleId, Scene, Spatial};
 
 /// Most refinement rounds.
@@ -44,6 +46,8 @@ pub(crate) struct Refined3 {
     /// Sampler of each sample point: (point, obstacle whose sampler produced it, `None` for the
     /// box's unowned clip points).
     pub(crate) sample_origins: Vec<([f64; 3], Option<ObstacleId>)>,
+    /// Edge crossings of touching obstacles (`sample3::edge_crossings`), with the pair.
+    pub(crate) crossing_origins: Vec<([f64; 3], [ObstacleId; 2])>,
 }
 
 /// Samples, tetrahedralizes, refines and assembles; keeps the refinement's fixes when `keep`.
@@ -70,6 +74,18 @@ pub(crate) fn refine_spatial(
         }
         sample_box(spatial, scene.walls, h, |x, o| sample_origins.push((x, o)));
     }
+    let mut crossing_origins = Vec::new();
+    if keep {
+        for &[a, c] in &spatial.touching {
+            let features = &samples.feature_edges;
+            let of = |o: ObstacleId| (o.0 as usize).checked_sub(1).and_then(|i| features.get(i));
+            if let (Some(fa), Some(fc)) = (of(a), of(c)) {
+                edge_crossings(fa, fc, owner_tolerance(spatial), |x| {
+                    crossing_origins.push((x, [a, c]));
+                });
+            }
+        }
+    }
     clock.lap("sampling");
     let features = samples.feature_edges;
     let mut owners = samples.owners;
@@ -94,6 +110,7 @@ pub(crate) fn refine_spatial(
         features,
         refinement,
         sample_origins,
+        crossing_origins,
     })
 }
 

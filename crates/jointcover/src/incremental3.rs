@@ -27,7 +27,7 @@ use crate::build3::{
 };
 use crate::cover::{JointCover, PhaseClock};
 use crate::incremental::UpdateError;
-use crate::sample3::{complete_owners, owner_tolerance, owners_of, sample_mesh};
+use crate::sample3::{complete_owners, edge_crossings, owner_tolerance, owners_of, sample_mesh};
 use crate::scene::{Geometry, ObstacleId, Scene, Spatial};
 use crate::{CoverError, DecomposeOptions, default_resolution};
 
@@ -65,6 +65,8 @@ struct PointInfo {
     /// The samplers that produced a sample (an obstacle or wall, `None` for the box's unowned
     /// clip points).
     origins: SmallVec<[Option<ObstacleId>; 2]>,
+    /// The pairs of touching obstacles whose feature edges cross at a sample.
+    crossings: SmallVec<[[ObstacleId; 2]; 1]>,
 }
 
 /// A 3D joint cover that follows edits of its scene (see the module documentation).
@@ -169,8 +171,16 @@ impl IncrementalCover3 {
                     round,
                     on,
                     origins: SmallVec::new(),
+                    crossings: SmallVec::new(),
                 },
             );
+        }
+        for (x, pair) in &built.crossing_origins {
+            if let Some(info) = points.get_mut(&key(x))
+                && !info.crossings.contains(pair)
+            {
+                info.crossings.push(*pair);
+            }
         }
         for (x, o) in &built.sample_origins {
             if let Some(info) = points.get_mut(&key(x))
@@ -322,6 +332,10 @@ impl IncrementalCover3 {
                 info.origins
                     .iter()
                     .any(|o| o.is_some_and(|o| changed_before.contains(&o)))
+                    || info
+                        .crossings
+                        .iter()
+                        .any(|pair| pair.iter().any(|o| changed_before.contains(o)))
             })
             .map(|(k, _)| *k)
             .collect();
@@ -333,7 +347,9 @@ impl IncrementalCover3 {
             let mut info = info.clone();
             info.origins
                 .retain(|o| !o.is_some_and(|o| changed_before.contains(&o)));
-            if info.origins.is_empty() && info.round == 0 {
+            info.crossings
+                .retain(|pair| !pair.iter().any(|o| changed_before.contains(o)));
+            if info.origins.is_empty() && info.crossings.is_empty() && info.round == 0 {
                 next.insert(k, None);
             } else {
                 next.insert(k, Some(info));
@@ -350,6 +366,7 @@ impl IncrementalCover3 {
                 })
                 .collect();
             info.on = info.on.and_then(remap);
+            info.crossings = remap_pairs(&info.crossings, &remap);
         }
         for slot in next.values_mut().flatten() {
             slot.origins = slot
@@ -361,6 +378,7 @@ impl IncrementalCover3 {
                 })
                 .collect();
             slot.on = slot.on.and_then(remap);
+            slot.crossings = remap_pairs(&slot.crossings, &remap);
         }
         for list in &mut self.owners {
             list.retain_mut(|o| match remap(*o) {
@@ -399,6 +417,7 @@ impl IncrementalCover3 {
                             round: 0,
                             on: None,
                             origins: SmallVec::new(),
+                            crossings: SmallVec::new(),
                         });
                         info.round = 0;
                         info.on = None;
@@ -409,6 +428,36 @@ impl IncrementalCover3 {
                     features.push(f);
                 }
             }
+        }
+        // Crossings of the changed obstacles' feature edges with those of obstacles they touch.
+        let of = |o: ObstacleId| (o.0 as usize).checked_sub(1).and_then(|i| features.get(i));
+        for &pair in &new_spatial.touching {
+            let [a, c] = pair;
+            if !changed.contains(&a) && !changed.contains(&c) {
+                continue;
+            }
+            let (Some(fa), Some(fc)) = (of(a), of(c)) else {
+                continue;
+            };
+            edge_crossings(fa, fc, tol, |x| {
+                let k = key(&x);
+                let entry = next
+                    .entry(k)
+                    .or_insert_with(|| self.points.get(&k).cloned());
+                let info = entry.get_or_insert_with(|| PointInfo {
+                    p: x,
+                    vertex: u32::MAX,
+                    round: 0,
+                    on: None,
+                    origins: SmallVec::new(),
+                    crossings: SmallVec::new(),
+                });
+                info.round = 0;
+                info.on = None;
+                if !info.crossings.contains(&pair) {
+                    info.crossings.push(pair);
+                }
+            });
         }
         // Drop records equal to the old ones.
         next.retain(|k, v| self.points.get(k) != v.as_ref());
@@ -467,6 +516,7 @@ impl IncrementalCover3 {
                     round: round as u32 + 1,
                     on: Some(*on),
                     origins: SmallVec::new(),
+                    crossings: SmallVec::new(),
                 };
                 if self.points.get(&k) == Some(&info) {
                     next.remove(&k);
@@ -715,10 +765,26 @@ fn owners_now(spatial: &Spatial, info: &PointInfo, tol: f64) -> Vec<ObstacleId> 
         Some(on) if info.round > 0 => owners_of(spatial, &info.p, on),
         _ => {
             let mut list: Vec<ObstacleId> = info.origins.iter().flatten().copied().collect();
+            for o in info.crossings.iter().flatten() {
+                if !list.contains(o) {
+                    list.push(*o);
+                }
+            }
             complete_owners(spatial, &info.p, &mut list, tol);
             list
         }
     }
+}
+
+/// `pairs` in new obstacle ids, without the pairs an obstacle of which went away.
+fn remap_pairs(
+    pairs: &[[ObstacleId; 2]],
+    remap: &impl Fn(ObstacleId) -> Option<ObstacleId>,
+) -> SmallVec<[[ObstacleId; 2]; 1]> {
+    pairs
+        .iter()
+        .filter_map(|&[a, b]| Some([remap(a)?, remap(b)?]))
+        .collect()
 }
 
 /// The facet of tetrahedron `v` opposite its vertex `k`.

@@ -236,12 +236,78 @@ pub(crate) fn sample(spatial: &Spatial, walls: WallsMode, h: f64) -> Samples3 {
         b.out.feature_edges.push(features);
     }
     sample_box(spatial, walls, h, |x, owner| b.add(x, owner));
-    let mut out = b.out;
     let tol = owner_tolerance(spatial);
+    for &[a, c] in &spatial.touching {
+        let of = |o: ObstacleId| {
+            (o.0 as usize)
+                .checked_sub(1)
+                .and_then(|i| b.out.feature_edges.get(i).cloned())
+        };
+        let (Some(fa), Some(fc)) = (of(a), of(c)) else {
+            continue;
+        };
+        edge_crossings(&fa, &fc, tol, |x| {
+            b.add(x, Some(a));
+            b.add(x, Some(c));
+        });
+    }
+    let mut out = b.out;
     for (p, owners) in out.points.iter().zip(out.owners.iter_mut()) {
         complete_owners(spatial, p, owners, tol);
     }
     out
+}
+
+/// Where a feature edge of one obstacle crosses a feature edge of another that touches it
+/// (two boxes resting on each other with crossing edges): a corner of their contact that is a
+/// vertex of neither, sampled so refinement need not close in on it. `a` is the obstacle with
+/// the smaller id; each crossing is the point on `a`'s edge, passed to `add` once per pair of
+/// edges, in the order of the edge lists.
+pub(crate) fn edge_crossings(
+    a: &[[[f64; 3]; 2]],
+    b: &[[[f64; 3]; 2]],
+    tol: f64,
+    mut add: impl FnMut([f64; 3]),
+) {
+    let sub = |p: &[f64; 3], q: &[f64; 3]| -> [f64; 3] { std::array::from_fn(|k| p[k] - q[k]) };
+    let dot = |p: &[f64; 3], q: &[f64; 3]| (0..3).map(|k| p[k] * q[k]).sum::<f64>();
+    for [p0, p1] in a {
+        let d = sub(p1, p0);
+        for [q0, q1] in b {
+            let e = sub(q1, q0);
+            let r = sub(p0, q0);
+            let (dd, ee, de) = (dot(&d, &d), dot(&e, &e), dot(&d, &e));
+            let denom = dd * ee - de * de;
+            // Parallel edges share their overlap's ends with the obstacles' vertices.
+            if denom <= 1e-12 * dd * ee {
+                continue;
+            }
+            let (dr, er) = (dot(&d, &r), dot(&e, &r));
+            let s = (de * er - ee * dr) / denom;
+            let t = (dd * er - de * dr) / denom;
+            let inside = |u: f64, len2: f64| {
+                let margin = tol / len2.sqrt();
+                u > margin && u < 1.0 - margin
+            };
+            if !inside(s, dd) || !inside(t, ee) {
+                continue;
+            }
+            // Coordinates an edge holds fixed are taken exactly (boxes: the exact corner).
+            let x: [f64; 3] = std::array::from_fn(|k| {
+                if d[k] == 0.0 {
+                    p0[k]
+                } else if e[k] == 0.0 {
+                    q0[k]
+                } else {
+                    p0[k] + s * d[k]
+                }
+            });
+            let y: [f64; 3] = std::array::from_fn(|k| q0[k] + t * e[k]);
+            if length(&x, &y) <= tol {
+                add(x);
+            }
+        }
+    }
 }
 
 /// Adds to `owners` (the obstacles whose sampler produced `p`) every obstacle whose boundary
@@ -406,4 +472,42 @@ pub(crate) fn owners_of(spatial: &Spatial, p: &[f64; 3], on: ObstacleId) -> Vec<
     }
     owners.sort_unstable();
     owners
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn crossings(a: &[[[f64; 3]; 2]], b: &[[[f64; 3]; 2]]) -> Vec<[f64; 3]> {
+        let mut out = Vec::new();
+        edge_crossings(a, b, 1e-9, |x| out.push(x));
+        out
+    }
+
+    #[test]
+    fn crossing_edges_of_touching_boxes_meet_at_the_exact_corner() {
+        // A platform's lower edge along y over a box's upper edge along x, both at z = 1.2.
+        let platform = [[[2.35, 1.1, 1.2], [2.35, 2.1, 1.2]]];
+        let below = [[[2.3, 1.7, 1.2], [3.7, 1.7, 1.2]]];
+        assert_eq!(crossings(&platform, &below), vec![[2.35, 1.7, 1.2]]);
+        assert_eq!(crossings(&below, &platform), vec![[2.35, 1.7, 1.2]]);
+    }
+
+    #[test]
+    fn edges_that_do_not_cross_inside_both_give_nothing() {
+        let a = [[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]];
+        // Parallel (overlapping), skew, meeting at an end, and passing beyond the end.
+        for b in [
+            [[0.5, 0.0, 0.0], [2.0, 0.0, 0.0]],
+            [[0.5, -1.0, 0.1], [0.5, 1.0, 0.1]],
+            [[1.0, -1.0, 0.0], [1.0, 1.0, 0.0]],
+            [[1.5, -1.0, 0.0], [1.5, 1.0, 0.0]],
+        ] {
+            assert!(crossings(&a, &[b]).is_empty(), "{b:?}");
+        }
+        // A slanted edge through the middle crosses.
+        let x = crossings(&a, &[[[0.0, -1.0, 0.0], [1.0, 1.0, 0.0]]]);
+        assert_eq!(x.len(), 1);
+        assert!((x[0][0] - 0.5).abs() < 1e-15 && x[0][1] == 0.0 && x[0][2] == 0.0);
+    }
 }

@@ -1,6 +1,6 @@
 //! The incremental 3D cover equals a rebuild after every edit — moving, adding and removing
-//! boxes in random rooms (walls split, single and none; boxes on the floor and against the
-//! walls) — bit for bit, and refuses edits that change the room.
+//! boxes in random rooms (walls split, single and none; boxes on the floor, against the walls
+//! and touching each other) — bit for bit, and refuses edits that change the room.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 mod cover_support;
@@ -111,7 +111,7 @@ proptest! {
 
     #[test]
     fn every_edit_gives_the_rebuilt_cover(
-        s in scene3_with(false),
+        s in scene3_with(true),
         edits in prop::collection::vec(edit(), 1..4),
     ) {
         let mut room = Room {

@@ -527,13 +527,11 @@ impl Scene3 {
 pub const CELL3: [f64; 3] = [2.0, 2.0, 1.5];
 
 /// Random 3D scenes: up to four boxes in distinct cells of a 2×2×2 grid (box 4 × 4 × 3), each
-/// with margins to its cell's sides that may be 0 on the box's outer sides (touching a wall; a
-/// bottom box with a zero lower margin stands on the floor). Boxes touching each other are
-/// included only when the environment variable `FINER_TEST_TOUCHING_BOXES` is set: the 3D
-/// conforming refinement does not yet converge where two boxes touch with crossing edges
-/// (tetrahedra straddle a box face after the round limit).
+/// with margins to its cell's sides that may be 0 (touching a wall or, on a side shared with
+/// another cell, the box there, often with crossing edges; a bottom box with a zero lower
+/// margin stands on the floor).
 pub fn scene3() -> impl Strategy<Value = Scene3> {
-    scene3_with(std::env::var("FINER_TEST_TOUCHING_BOXES").is_ok())
+    scene3_with(true)
 }
 
 /// [`scene3`], with boxes touching each other (not only walls) when `touching`.
