@@ -63,6 +63,11 @@ pub fn polygons_2d(side: usize) -> String {
 
 /// `side^3` boxes, one per unit cell, the bottom layer standing on the floor.
 pub fn boxes_3d(side: usize) -> String {
+    boxes_3d_with(side, None)
+}
+
+/// [`boxes_3d`] with the box of cell `moved.0` moved by `moved.1`.
+pub fn boxes_3d_with(side: usize, moved: Option<([usize; 3], [f64; 3])>) -> String {
     let mut rng = Lcg(11);
     let mut obstacles = Vec::new();
     for i in 0..side {
@@ -72,8 +77,18 @@ pub fn boxes_3d(side: usize) -> String {
                     .iter()
                     .map(|&c| c as f64 + 0.1 + 0.2 * rng.next())
                     .collect();
-                let hi: Vec<f64> = lo.iter().map(|&c| c + 0.3 + 0.3 * rng.next()).collect();
-                let lo_z = if k == 0 { 0.0 } else { lo[2] };
+                let mut hi: Vec<f64> = lo.iter().map(|&c| c + 0.3 + 0.3 * rng.next()).collect();
+                let mut lo = lo;
+                let mut lo_z = if k == 0 { 0.0 } else { lo[2] };
+                if let Some((cell, d)) = moved
+                    && cell == [i, j, k]
+                {
+                    for a in 0..3 {
+                        lo[a] += d[a];
+                        hi[a] += d[a];
+                    }
+                    lo_z += d[2];
+                }
                 obstacles.push(format!(
                     r#"{{"name": "b{i}-{j}-{k}", "box": {{"min": [{}, {}, {lo_z}], "max": [{}, {}, {}]}}}}"#,
                     lo[0], lo[1], hi[0], hi[1], hi[2]
