@@ -109,15 +109,23 @@ pub(crate) fn canonical_spatial(mesh: CellMesh) -> CellMesh {
             used[v as usize] = true;
         }
     }
-    let mut order: Vec<u32> = (0..n as u32).filter(|&i| used[i as usize]).collect();
-    order.par_sort_unstable_by_key(|&a| {
-        let p = &mesh.points[a as usize];
-        (
-            total_order_key(p[0]),
-            total_order_key(p[1]),
-            total_order_key(p[2]),
-        )
-    });
+    // Sorted as (key, index) records: contiguous, no lookups inside the comparisons.
+    let mut keyed: Vec<((u64, u64, u64), u32)> = (0..n as u32)
+        .filter(|&i| used[i as usize])
+        .map(|i| {
+            let p = &mesh.points[i as usize];
+            (
+                (
+                    total_order_key(p[0]),
+                    total_order_key(p[1]),
+                    total_order_key(p[2]),
+                ),
+                i,
+            )
+        })
+        .collect();
+    keyed.par_sort_unstable();
+    let order: Vec<u32> = keyed.into_iter().map(|(_, i)| i).collect();
     let mut rank = vec![NONE; n];
     for (r, &i) in order.iter().enumerate() {
         rank[i as usize] = r as u32;
@@ -137,13 +145,34 @@ pub(crate) fn canonical_spatial(mesh: CellMesh) -> CellMesh {
             (best.map(|k| v[k]), best.map(|k| nb[k]))
         })
         .collect();
-    let mut cell_order: Vec<u32> = (0..permuted.len() as u32).collect();
-    cell_order.par_sort_unstable_by_key(|&c| {
-        let v = permuted[c as usize].0;
-        (u128::from(v[0]) << 96)
-            | (u128::from(v[1]) << 64)
-            | (u128::from(v[2]) << 32)
-            | u128::from(v[3])
+    // Cells by first vertex (a counting sort: each point is the first of a few cells), then
+    // each bucket by the other three.
+    let mut start = vec![0u32; order.len() + 1];
+    for (v, _) in &permuted {
+        start[v[0] as usize + 1] += 1;
+    }
+    for i in 1..start.len() {
+        start[i] += start[i - 1];
+    }
+    let mut cell_order = vec![0u32; permuted.len()];
+    let mut next = start.clone();
+    for (c, (v, _)) in permuted.iter().enumerate() {
+        let slot = &mut next[v[0] as usize];
+        cell_order[*slot as usize] = c as u32;
+        *slot += 1;
+    }
+    let mut buckets: Vec<&mut [u32]> = Vec::with_capacity(order.len());
+    let mut rest = &mut cell_order[..];
+    for w in start.windows(2) {
+        let (head, tail) = rest.split_at_mut((w[1] - w[0]) as usize);
+        buckets.push(head);
+        rest = tail;
+    }
+    buckets.par_iter_mut().for_each(|b| {
+        b.sort_unstable_by_key(|&c| {
+            let v = permuted[c as usize].0;
+            [v[1], v[2], v[3]]
+        })
     });
     let mut cell_rank = vec![NONE; permuted.len()];
     for (r, &c) in cell_order.iter().enumerate() {
