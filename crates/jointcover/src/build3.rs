@@ -133,7 +133,15 @@ pub(crate) fn finish_spatial(
     let kind: Vec<CellKind> = cells
         .par_iter()
         .map(|v| {
-            let c = centroid(&v.map(|i| points[i as usize]));
+            // Summed in coordinate order: the mark is a function of the four points (a
+            // sliver's centroid can lie on a face, where rounding decides).
+            let mut p = v.map(|i| points[i as usize]);
+            p.sort_by(|a, b| {
+                a[0].total_cmp(&b[0])
+                    .then(a[1].total_cmp(&b[1]))
+                    .then(a[2].total_cmp(&b[2]))
+            });
+            let c = centroid(&p);
             match spatial.obstacle_at(&c) {
                 Some(id) => CellKind::Obstacle(id),
                 None => CellKind::Free,
