@@ -3,6 +3,9 @@
 mod common;
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let which = std::env::args().nth(1).unwrap_or_else(|| "2d".into());
+    if which == "3dmove" {
+        return move_3d();
+    }
     let text = match which.as_str() {
         "2d" => common::polygons_2d(100),
         "2dsmall" => common::polygons_2d(32),
@@ -23,6 +26,39 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     for (name, t) in &cover.stats.phases {
         println!("  {name:24} {t:.3}s");
+    }
+    Ok(())
+}
+
+/// `3dmove`: one box of the 1,000-box scene moved and back, each update's steps timed.
+fn move_3d() -> Result<(), Box<dyn std::error::Error>> {
+    use finer_jointcover::scene::Scene;
+    let original = Scene::from_json_str(&common::boxes_3d(10), None)?;
+    let moved = Scene::from_json_str(
+        &common::boxes_3d_with(10, Some(([5, 5, 5], [0.03, 0.02, 0.01]))),
+        None,
+    )?;
+    let t = std::time::Instant::now();
+    let mut inc = finer_jointcover::IncrementalCover3::new(&original, &Default::default())?;
+    println!("built in {:.3}s", t.elapsed().as_secs_f64());
+    for target in [&moved, &original, &moved] {
+        let t = std::time::Instant::now();
+        inc.update(target)?;
+        let s = inc.last_update();
+        println!(
+            "update {:.3}s: {} out, {} in, {} rounds, {} local points",
+            t.elapsed().as_secs_f64(),
+            s.points_removed,
+            s.points_inserted,
+            s.rounds,
+            s.local_points
+        );
+        for (name, t) in &s.phases {
+            println!("  {name:24} {t:.3}s");
+        }
+        for (name, t) in &s.replay {
+            println!("    replay: {name:16} {t:.3}s");
+        }
     }
     Ok(())
 }

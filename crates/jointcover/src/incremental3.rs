@@ -16,7 +16,7 @@
 //! the new ones, and the cover is assembled from it in the canonical numbering, so the result
 //! equals a rebuild's cover (region assembly itself still runs on the whole mesh).
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::{BTreeMap, HashMap, HashSet};
 
 use smallvec::SmallVec;
 
@@ -32,7 +32,7 @@ use crate::scene::{Geometry, ObstacleId, Scene, Spatial};
 use crate::{CoverError, DecomposeOptions, default_resolution};
 
 /// What the last 3D update did, for benchmarks and tests.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct UpdateStats3 {
     /// Obstacles (ids after the edit) whose surface was sampled again.
     pub changed: Vec<ObstacleId>,
@@ -50,6 +50,31 @@ pub struct UpdateStats3 {
     pub rebuilt: bool,
     /// Seconds spent in each step, in order.
     pub phases: Vec<(&'static str, f64)>,
+    /// Seconds of the refinement replay's local work, summed over rounds: gathering the points
+    /// near the zone, tetrahedralizing them, checking the tetrahedralization is closed, asking
+    /// the tetrahedra for fixes.
+    pub replay: [(&'static str, f64); 4],
+}
+
+impl Default for UpdateStats3 {
+    fn default() -> Self {
+        UpdateStats3 {
+            changed: Vec::new(),
+            changed_before: Vec::new(),
+            points_removed: 0,
+            points_inserted: 0,
+            rounds: 0,
+            local_points: 0,
+            rebuilt: false,
+            phases: Vec::new(),
+            replay: [
+                ("gather", 0.0),
+                ("tetrahedralize", 0.0),
+                ("closure", 0.0),
+                ("fixes", 0.0),
+            ],
+        }
+    }
 }
 
 /// A live point of the tetrahedralization and what made it.
@@ -471,7 +496,7 @@ impl IncrementalCover3 {
         };
         let mut new_fixes: Vec<Vec<Fix>> = Vec::new();
         let mut rounds = 0;
-        let mut owner_cache: HashMap<[u64; 3], Vec<ObstacleId>> = HashMap::new();
+        let mut local = Local::new(&self.points, new_spatial, 4.0 * h);
         for round in 0..MAX_ROUNDS {
             for info in next.values().flatten() {
                 zone.add(&info.p);
@@ -487,13 +512,13 @@ impl IncrementalCover3 {
                 old.iter().partition(|f| !zone.meets(&f.ball));
             if !zone.is_empty() {
                 let asked = self.local_fixes(
+                    &mut local,
                     round as u32,
                     &zone,
                     new_spatial,
                     &features,
                     &next,
                     &owner_zone,
-                    &mut owner_cache,
                     &mut stats,
                 )?;
                 kept.extend(asked);
@@ -621,47 +646,140 @@ impl IncrementalCover3 {
         Ok(())
     }
 
+    /// The points of the new `P_round` (rounds up to `round`) inside `reach`, in coordinate
+    /// order; `exactly` keeps only those of round `round`.
+    fn gather<'a>(
+        &'a self,
+        local: &Local,
+        next: &'a HashMap<[u64; 3], Option<PointInfo>>,
+        reach: &Zone,
+        round: u32,
+        exactly: bool,
+    ) -> Vec<&'a PointInfo> {
+        let old: Vec<&[u64; 3]> = if exactly {
+            local
+                .by_round
+                .get(round as usize)
+                .map_or(Vec::new(), |list| list.iter().collect())
+        } else {
+            local.grid.within(reach, round)
+        };
+        let mut out: Vec<&PointInfo> = old
+            .into_iter()
+            .filter(|k| !next.contains_key(*k))
+            .filter_map(|k| self.points.get(k))
+            .filter(|i| reach.contains(&i.p))
+            .chain(
+                next.values()
+                    .flatten()
+                    .filter(|i| reach.contains(&i.p))
+                    .filter(|i| i.round == round || (!exactly && i.round < round)),
+            )
+            .collect();
+        out.sort_by(|a, b| lex(&a.p, &b.p));
+        out
+    }
+
+    /// The owners of a point of the local tetrahedralization.
+    fn owners_for(
+        &self,
+        info: &PointInfo,
+        spatial: &Spatial,
+        owner_zone: &Zone,
+        tol: f64,
+    ) -> Vec<ObstacleId> {
+        if owner_zone.contains(&info.p) || info.vertex == u32::MAX {
+            owners_now(spatial, info, tol)
+        } else {
+            self.owners
+                .get(info.vertex as usize)
+                .cloned()
+                .unwrap_or_default()
+        }
+    }
+
     /// The fixes the tetrahedra of the new `DT(P_round)` whose balls meet `zone` ask for (only
-    /// those new in this round), from a local tetrahedralization of the points around the
-    /// zone that is enlarged until it holds all of them and their neighbours.
+    /// those new in this round), from `local`: the tetrahedralization of the points around
+    /// the zone, given this round's points, and rebuilt with a wider reach until it holds
+    /// all of those tetrahedra and their neighbours.
     #[allow(clippy::too_many_arguments)]
     fn local_fixes(
         &self,
+        local: &mut Local,
         round: u32,
         zone: &Zone,
         spatial: &Spatial,
         features: &[Vec<[[f64; 3]; 2]>],
         next: &HashMap<[u64; 3], Option<PointInfo>>,
         owner_zone: &Zone,
-        owner_cache: &mut HashMap<[u64; 3], Vec<ObstacleId>>,
         stats: &mut UpdateStats3,
     ) -> Result<Vec<Fix>, UpdateError> {
         let tol = owner_tolerance(spatial);
         let bounds = &spatial.bounds;
-        let mut margin = 4.0 * self.h;
+        let mut lap = {
+            let mut t = std::time::Instant::now();
+            move |slot: &mut (&'static str, f64)| {
+                slot.1 += t.elapsed().as_secs_f64();
+                t = std::time::Instant::now();
+            }
+        };
+        // This round's new points, into the kept tetrahedralization.
+        if local.mesh.is_some() && round > 0 {
+            let reach = local.reach;
+            let fresh: Vec<&PointInfo> = self
+                .gather(local, next, &reach, round, true)
+                .into_iter()
+                .filter(|i| !local.present.contains(&key(&i.p)))
+                .collect();
+            stats.local_points += fresh.len();
+            lap(&mut stats.replay[0]);
+            for info in fresh {
+                local.insert(info, self.owners_for(info, spatial, owner_zone, tol))?;
+            }
+            lap(&mut stats.replay[1]);
+        }
         loop {
-            let reach = clamp(zone.grown(margin), spatial);
+            let reach = clamp(zone.grown(local.margin), spatial);
             let whole =
                 (0..3).all(|k| reach.lo[k] <= bounds.min[k] && reach.hi[k] >= bounds.max[k]);
-            let mut local: Vec<&PointInfo> = self
-                .points
-                .iter()
-                .filter(|(k, i)| reach.contains(&i.p) && !next.contains_key(*k))
-                .map(|(_, i)| i)
-                .chain(next.values().flatten().filter(|i| reach.contains(&i.p)))
-                .filter(|i| i.round <= round)
-                .collect();
-            local.sort_by(|a, b| lex(&a.p, &b.p));
-            stats.local_points += local.len();
-            let pts: Vec<[f64; 3]> = local.iter().map(|i| i.p).collect();
-            let mesh = match DelaunayMesh3::new(&pts) {
-                Ok(m) => m,
-                Err(e) if whole => return Err(CoverError::from(e).into()),
-                Err(_) => {
-                    margin *= 2.0;
-                    continue;
+            let covered = local.mesh.is_some()
+                && (0..3)
+                    .all(|k| local.reach.lo[k] <= reach.lo[k] && local.reach.hi[k] >= reach.hi[k]);
+            if !covered {
+                // (Re)build on the wider reach.
+                let all = self.gather(local, next, &reach, round, false);
+                stats.local_points += all.len();
+                let pts: Vec<[f64; 3]> = all.iter().map(|i| i.p).collect();
+                lap(&mut stats.replay[0]);
+                let built = DelaunayMesh3::new(&pts);
+                match built {
+                    Ok(m) => {
+                        local.mesh = Some(m);
+                        local.reach = reach;
+                        local.round_of = all.iter().map(|i| i.round).collect();
+                        local.present = all.iter().map(|i| key(&i.p)).collect();
+                        local.owners = all
+                            .iter()
+                            .map(|i| self.owners_for(i, spatial, owner_zone, tol))
+                            .collect();
+                    }
+                    Err(e) if whole => return Err(CoverError::from(e).into()),
+                    Err(_) => {
+                        lap(&mut stats.replay[1]);
+                        local.margin *= 2.0;
+                        continue;
+                    }
                 }
+                lap(&mut stats.replay[1]);
+            }
+            let Some(mesh) = local.mesh.as_ref() else {
+                local.margin *= 2.0;
+                continue;
             };
+            let reach = local.reach;
+            let whole =
+                (0..3).all(|k| reach.lo[k] <= bounds.min[k] && reach.hi[k] >= bounds.max[k]);
+            let pts = mesh.points();
             // Sides of the reach on the room's boundary hold no points beyond them.
             let check_lo: [f64; 3] = std::array::from_fn(|k| {
                 if reach.lo[k] <= bounds.min[k] {
@@ -728,33 +846,152 @@ impl IncrementalCover3 {
                             break;
                         }
                     }
-                    if round == 0 || v.iter().any(|&i| local[i as usize].round == round) {
+                    if round == 0 || v.iter().any(|&i| local.round_of[i as usize] == round) {
                         affected.push(v);
                     }
                 }
             }
+            lap(&mut stats.replay[2]);
             if !closed {
-                margin *= 2.0;
+                local.margin *= 2.0;
                 continue;
             }
-            let owners: Vec<Vec<ObstacleId>> = local
-                .iter()
-                .map(|i| {
-                    if owner_zone.contains(&i.p) || i.vertex == u32::MAX {
-                        owner_cache
-                            .entry(key(&i.p))
-                            .or_insert_with(|| owners_now(spatial, i, tol))
-                            .clone()
-                    } else {
-                        self.owners
-                            .get(i.vertex as usize)
-                            .cloned()
-                            .unwrap_or_default()
-                    }
-                })
-                .collect();
-            return Ok(fixes_of(spatial, features, &pts, &owners, &affected));
+            let fixes = fixes_of(spatial, features, pts, &local.owners, &affected);
+            lap(&mut stats.replay[3]);
+            return Ok(fixes);
         }
+    }
+}
+
+/// The Delaunay tetrahedralization of the new `P_r` within a box around the zone, kept from
+/// round to round (`P_{r+1}` only adds points to `P_r`).
+struct Local {
+    mesh: Option<DelaunayMesh3>,
+    /// The box its points were gathered from.
+    reach: Zone,
+    /// How far the reach extends beyond the zone.
+    margin: f64,
+    /// Round and owners of each local vertex.
+    round_of: Vec<u32>,
+    owners: Vec<Vec<ObstacleId>>,
+    /// Keys of the local vertices.
+    present: HashSet<[u64; 3]>,
+    /// The old refinement points by their old round, and all old points by position.
+    by_round: Vec<Vec<[u64; 3]>>,
+    grid: PointGrid,
+}
+
+/// The old points in buckets of a uniform grid over the room, for gathering those in a box.
+struct PointGrid {
+    lo: [f64; 3],
+    cell: f64,
+    dims: [usize; 3],
+    /// Bucket `b` holds entries `start[b]..start[b + 1]`.
+    start: Vec<u32>,
+    entries: Vec<([f64; 3], u32, [u64; 3])>,
+}
+
+impl PointGrid {
+    fn new(points: &HashMap<[u64; 3], PointInfo>, lo: [f64; 3], hi: [f64; 3]) -> Self {
+        let extent: [f64; 3] = std::array::from_fn(|k| (hi[k] - lo[k]).max(f64::MIN_POSITIVE));
+        // About eight points a bucket.
+        let volume: f64 = extent.iter().product();
+        let cell = (8.0 * volume / points.len().max(1) as f64)
+            .cbrt()
+            .max(extent.iter().fold(0.0f64, |a, &b| a.max(b)) / 256.0);
+        let dims: [usize; 3] = std::array::from_fn(|k| ((extent[k] / cell).ceil() as usize).max(1));
+        let mut grid = PointGrid {
+            lo,
+            cell,
+            dims,
+            start: vec![0; dims[0] * dims[1] * dims[2] + 1],
+            entries: Vec::new(),
+        };
+        let buckets: Vec<usize> = points.values().map(|i| grid.bucket(&i.p)).collect();
+        for &b in &buckets {
+            grid.start[b + 1] += 1;
+        }
+        for b in 1..grid.start.len() {
+            grid.start[b] += grid.start[b - 1];
+        }
+        let mut fill = grid.start.clone();
+        grid.entries = vec![([0.0; 3], 0, [0; 3]); points.len()];
+        for ((k, info), b) in points.iter().zip(buckets) {
+            grid.entries[fill[b] as usize] = (info.p, info.round, *k);
+            fill[b] += 1;
+        }
+        grid
+    }
+
+    fn index(&self, p: &[f64; 3]) -> [usize; 3] {
+        std::array::from_fn(|k| {
+            let x = ((p[k] - self.lo[k]) / self.cell).floor();
+            if x.is_nan() || x < 0.0 {
+                0
+            } else {
+                (x as usize).min(self.dims[k] - 1)
+            }
+        })
+    }
+
+    fn bucket(&self, p: &[f64; 3]) -> usize {
+        let [i, j, k] = self.index(p);
+        (i * self.dims[1] + j) * self.dims[2] + k
+    }
+
+    /// Keys of the points of rounds up to `round` inside `zone`.
+    fn within(&self, zone: &Zone, round: u32) -> Vec<&[u64; 3]> {
+        let (a, b) = (self.index(&zone.lo), self.index(&zone.hi));
+        let mut out = Vec::new();
+        for i in a[0]..=b[0] {
+            for j in a[1]..=b[1] {
+                let first = (i * self.dims[1] + j) * self.dims[2];
+                let (s, e) = (self.start[first + a[2]], self.start[first + b[2] + 1]);
+                for (p, r, k) in &self.entries[s as usize..e as usize] {
+                    if *r <= round && zone.contains(p) {
+                        out.push(k);
+                    }
+                }
+            }
+        }
+        out
+    }
+}
+
+impl Local {
+    fn new(points: &HashMap<[u64; 3], PointInfo>, spatial: &Spatial, margin: f64) -> Self {
+        let mut by_round: Vec<Vec<[u64; 3]>> = Vec::new();
+        // (Round 0 is only ever gathered through the grid.)
+        for (k, info) in points.iter().filter(|(_, i)| i.round > 0) {
+            let r = info.round as usize;
+            if by_round.len() <= r {
+                by_round.resize(r + 1, Vec::new());
+            }
+            by_round[r].push(*k);
+        }
+        Local {
+            mesh: None,
+            reach: Zone::empty(),
+            margin,
+            round_of: Vec::new(),
+            owners: Vec::new(),
+            present: HashSet::new(),
+            by_round,
+            grid: PointGrid::new(points, spatial.bounds.min, spatial.bounds.max),
+        }
+    }
+
+    fn insert(&mut self, info: &PointInfo, owners: Vec<ObstacleId>) -> Result<(), UpdateError> {
+        let Some(mesh) = self.mesh.as_mut() else {
+            return Ok(());
+        };
+        if let Insertion3::Vertex(v) = mesh.insert(info.p).map_err(CoverError::from)? {
+            debug_assert_eq!(v as usize, self.round_of.len());
+            self.round_of.push(info.round);
+            self.owners.push(owners);
+            self.present.insert(key(&info.p));
+        }
+        Ok(())
     }
 }
 

@@ -216,3 +216,56 @@ fn an_edit_of_the_room_itself_is_refused_and_changes_nothing() {
         Err(UpdateError::NotSpatial)
     ));
 }
+
+/// A room large against the edit (sixteen boxes on a 4 × 4 grid): the refinement is replayed
+/// on a tetrahedralization of part of the room only for a move, and moves and a removal give
+/// the rebuilt cover.
+#[test]
+fn edits_in_a_large_room_are_replayed_locally() {
+    let mut boxes = Vec::new();
+    for i in 0..4 {
+        for j in 0..4 {
+            let (x, y) = (1.5 * i as f64, 1.5 * j as f64);
+            boxes.push((
+                format!("box-{i}-{j}"),
+                [x + 0.35, y + 0.3, 0.0],
+                [x + 1.1 + 0.02 * i as f64, y + 1.15, 0.9 + 0.05 * j as f64],
+            ));
+        }
+    }
+    let mut room = Room {
+        size: [6.0, 6.0, 1.5],
+        walls: "split",
+        boxes,
+    };
+    let fine = DecomposeOptions {
+        resolution: Some(0.15),
+    };
+    let mut inc = IncrementalCover3::new(&room.scene().unwrap(), &fine).unwrap();
+    let total = inc.cover().stats.points;
+    let steps = [
+        Edit::Move(0.3, [0.1, -0.1, 0.2]),
+        Edit::Remove(0.6),
+        Edit::Move(0.0, [0.0, 0.15, 0.0]),
+    ];
+    for (serial, e) in steps.iter().enumerate() {
+        room = apply(&room, e, serial).unwrap();
+        let scene = room.scene().unwrap();
+        inc.update(&scene).unwrap();
+        let stats = inc.last_update().clone();
+        assert!(!stats.rebuilt, "step {serial} fell back to a rebuild");
+        // A move stays local (summed over attempts, below the room's point count: no attempt
+        // took the whole room); a removal leaves a hole whose big empty balls may need it all.
+        assert!(
+            matches!(e, Edit::Remove(_)) || stats.local_points < total,
+            "step {serial} tetrahedralized {} points again, of {total}",
+            stats.local_points
+        );
+        let fresh = decompose(&scene, &fine).unwrap();
+        identical(inc.cover(), &fresh).unwrap();
+        assert_eq!(
+            inc.cover().stats.refinement_rounds,
+            fresh.stats.refinement_rounds
+        );
+    }
+}
