@@ -611,11 +611,19 @@ impl IncrementalCover3 {
         }
         // Owners near the changed obstacles and of every changed point, again.
         self.owners.resize(self.mesh.points().len(), Vec::new());
-        let mut near: Vec<&PointInfo> = self
-            .points
+        // (The old points near the change through the grid; every new point is a change.)
+        let mut near_keys: Vec<[u64; 3]> = local
+            .grid
+            .within(&owner_zone, u32::MAX)
+            .into_iter()
+            .copied()
+            .chain(changed_keys.iter().copied())
+            .collect();
+        near_keys.sort_unstable();
+        near_keys.dedup();
+        let mut near: Vec<&PointInfo> = near_keys
             .iter()
-            .filter(|(k, i)| owner_zone.contains(&i.p) || changed_keys.binary_search(k).is_ok())
-            .map(|(_, i)| i)
+            .filter_map(|k| self.points.get(k))
             .collect();
         near.sort_by(|a, b| lex(&a.p, &b.p));
         for info in near {
