@@ -18,6 +18,8 @@
 //!   (2D) or conforming (3D) Delaunay triangulation, free cells grouped into labelled regions by
 //!   Algorithm `algorithm:joint-cover`, [`Portal`]s, the region complex `S_W`
 //!   ([`RegionComplex`]) and the obstacle adjacency complex `G_A` ([`ObstacleGraph`]).
+//! * [`IncrementalCover2`] and [`IncrementalCover3`]: covers that follow moved, added and
+//!   removed obstacles, equal to a rebuild after every edit.
 #![deny(missing_docs)]
 
 mod build2;
