@@ -130,17 +130,31 @@ pub(crate) fn build_mesh(points: &[[f64; 3]]) -> Result<Built, Error> {
     build_mesh_with(points, PARALLEL_ROUND)
 }
 
+/// Below this many points [`build_mesh_with`] runs on the calling thread only.
+const SMALL_BUILD: usize = 1 << 12;
+
 /// [`build_mesh`], inserting rounds of at least `parallel_round` points on two threads.
 pub(crate) fn build_mesh_with(points: &[[f64; 3]], parallel_round: usize) -> Result<Built, Error> {
     crate::check_points(points)?;
     let (order, keys) = insertion_order_3d_with_keys(points);
-    let sorted: Vec<[f64; 3]> = order.par_iter().map(|&i| points[i as usize]).collect();
+    // Small sets (a removed vertex's link) stay on this thread: handing two tiny loops to the
+    // pool cost more than the triangulation.
+    let small = points.len() < SMALL_BUILD;
+    let sorted: Vec<[f64; 3]> = if small {
+        order.iter().map(|&i| points[i as usize]).collect()
+    } else {
+        order.par_iter().map(|&i| points[i as usize]).collect()
+    };
     let [a, b, c, d] = initial_tetrahedron(points, &sorted)?;
     let mut representative: Vec<u32> = (0..points.len() as u32).collect();
     let mut mesh = Mesh3::new(sorted, a, b, c, d);
     mesh.set_track_vertices(false);
     // Keys in insertion order: each round's are sorted.
-    let keys: Vec<u64> = order.par_iter().map(|&i| keys[i as usize]).collect();
+    let keys: Vec<u64> = if small {
+        order.iter().map(|&i| keys[i as usize]).collect()
+    } else {
+        order.par_iter().map(|&i| keys[i as usize]).collect()
+    };
     let skip = [a, b, c, d];
     for round in brio_rounds(order.len()) {
         let duplicates = if round.len() >= parallel_round {
