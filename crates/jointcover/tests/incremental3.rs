@@ -269,3 +269,49 @@ fn edits_in_a_large_room_are_replayed_locally() {
         );
     }
 }
+
+/// Obstacles that are not boxes (a concave prism, an octahedron given as a mesh) moved, removed
+/// and added back: each update equals a rebuild.
+#[test]
+fn edits_of_prisms_and_meshes_give_the_rebuilt_cover() {
+    let scene = |prism_dx: f64, with_mesh: bool| {
+        let prism = format!(
+            r#"{{"name": "ell", "prism": {{"polygon": [[{a}, 0.5], [{b}, 0.5], [{b}, 1.2], [{c}, 1.2], [{c}, 2.5], [{a}, 2.5]], "z": [0.0, 1.4]}}}}"#,
+            a = 0.6 + prism_dx,
+            b = 2.0 + prism_dx,
+            c = 1.2 + prism_dx
+        );
+        let mesh = r#"{"name": "gem", "mesh": {"vertices": [[3.0, 2.0, 1.0], [3.6, 2.0, 1.0], [3.3, 2.6, 1.0], [3.3, 1.4, 1.0], [3.3, 2.0, 1.6], [3.3, 2.0, 0.4]],
+            "triangles": [[0, 3, 4], [3, 1, 4], [1, 2, 4], [2, 0, 4], [3, 0, 5], [1, 3, 5], [2, 1, 5], [0, 2, 5]]}}"#;
+        let obstacles = if with_mesh {
+            format!("{prism},\n{mesh}")
+        } else {
+            prism
+        };
+        Scene::from_json_str(
+            &format!(
+                r#"{{"format": "finer-scene/1", "dim": 3, "bounds": {{"min": [0, 0, 0], "max": [4.5, 3.5, 2.0]}},
+                   "walls": "split", "obstacles": [{obstacles}]}}"#
+            ),
+            None,
+        )
+        .unwrap()
+    };
+    let opts = DecomposeOptions {
+        resolution: Some(0.25),
+    };
+    let mut inc = IncrementalCover3::new(&scene(0.0, true), &opts).unwrap();
+    for (dx, with_mesh) in [(0.15, true), (0.15, false), (-0.1, true)] {
+        let edited = scene(dx, with_mesh);
+        inc.update(&edited).unwrap();
+        let stats = inc.last_update();
+        assert!(!stats.rebuilt);
+        assert!(stats.points_removed + stats.points_inserted > 0);
+        let fresh = decompose(&edited, &opts).unwrap();
+        identical(inc.cover(), &fresh).unwrap();
+        assert_eq!(
+            inc.cover().stats.refinement_rounds,
+            fresh.stats.refinement_rounds
+        );
+    }
+}
