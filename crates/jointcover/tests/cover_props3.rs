@@ -66,3 +66,34 @@ proptest! {
         prop_assert_eq!(report_without_time(&c), report_without_time(&again));
     }
 }
+
+/// Two boxes resting against each other with crossing edges (a case the random scenes with
+/// touching boxes found): the crossing is sampled, so refinement finishes with no tetrahedron
+/// straddling a face.
+#[test]
+fn touching_boxes_with_crossing_edges_conform() {
+    let s = Scene3 {
+        size: [4.0, 4.0, 3.0],
+        walls: "split",
+        boxes: vec![
+            ([2.0, 0.0, 0.0], [4.0, 2.0, 0.9018579363953476]),
+            ([0.0, 0.0, 0.0], [2.0, 1.6117953598972208, 1.5]),
+        ],
+    };
+    let scene = s.scene();
+    for h in [0.45, 0.3] {
+        let c = decompose(
+            &scene,
+            &DecomposeOptions {
+                resolution: Some(h),
+            },
+        )
+        .unwrap();
+        assert!(
+            c.stats.refinement_rounds < 24,
+            "h = {h}: refinement hit its round limit"
+        );
+        check_structure(&c, 1e-6);
+        check_geometry3(&s, &scene, &c);
+    }
+}
