@@ -17,9 +17,7 @@ use crate::CoverError;
 use crate::build2::obstacle_infos;
 use crate::cover::{JointCover, Stats, assemble};
 use crate::mesh::{CellKind, CellMesh};
-use crate::sample3::{
-    edge_crossings, estimated_samples, owner_tolerance, owners_of, sample, sample_box, sample_mesh,
-};
+use crate::sample3::{estimated_samples, owners_of, sample};
 use crate::scene::{Containment, ObstacleId, Scene, Spatial};
 
 /// Most refinement rounds.
@@ -66,28 +64,11 @@ pub(crate) fn refine_spatial(
         });
     }
     let mut clock = crate::cover::PhaseClock::start();
-    let samples = sample(spatial, scene.walls, h);
-    let mut sample_origins = Vec::new();
-    if keep {
-        for m in &spatial.meshes {
-            sample_mesh(m, h, |x| sample_origins.push((x, Some(m.id))));
-        }
-        sample_box(spatial, scene.walls, h, |x, o| sample_origins.push((x, o)));
-    }
-    let mut crossing_origins = Vec::new();
-    if keep {
-        for &[a, c] in &spatial.touching {
-            let features = &samples.feature_edges;
-            let of = |o: ObstacleId| (o.0 as usize).checked_sub(1).and_then(|i| features.get(i));
-            if let (Some(fa), Some(fc)) = (of(a), of(c)) {
-                edge_crossings(fa, fc, owner_tolerance(spatial), |x| {
-                    crossing_origins.push((x, [a, c]));
-                });
-            }
-        }
-    }
+    let samples = sample(spatial, scene.walls, h, keep);
     clock.lap("sampling");
     let features = samples.feature_edges;
+    let sample_origins = samples.origins;
+    let crossing_origins = samples.crossings;
     let mut owners = samples.owners;
     let mut mesh = DelaunayMesh3::new(&samples.points)?;
     clock.lap("triangulation");
@@ -133,15 +114,8 @@ pub(crate) fn finish_spatial(
     let kind: Vec<CellKind> = cells
         .par_iter()
         .map(|v| {
-            // Summed in coordinate order: the mark is a function of the four points (a
-            // sliver's centroid can lie on a face, where rounding decides).
-            let mut p = v.map(|i| points[i as usize]);
-            p.sort_by(|a, b| {
-                a[0].total_cmp(&b[0])
-                    .then(a[1].total_cmp(&b[1]))
-                    .then(a[2].total_cmp(&b[2]))
-            });
-            let c = centroid(&p);
+            // (A sliver's centroid can lie on a face, where the summation order decides.)
+            let c = centroid(&in_coordinate_order(&points, *v).map(|i| points[i as usize]));
             match spatial.obstacle_at(&c) {
                 Some(id) => CellKind::Obstacle(id),
                 None => CellKind::Free,
@@ -397,6 +371,21 @@ pub(crate) struct Refinement {
     pub(crate) fixes: Vec<Vec<Fix>>,
 }
 
+/// Points by x, then y, then z, as a total order (`-0.0` before `0.0`, unlike
+/// `finer_triangulate::predicates::lex_cmp`), so a sort by it never depends on the input order.
+pub(crate) fn coordinate_order(a: &[f64; 3], b: &[f64; 3]) -> std::cmp::Ordering {
+    a[0].total_cmp(&b[0])
+        .then(a[1].total_cmp(&b[1]))
+        .then(a[2].total_cmp(&b[2]))
+}
+
+/// Tetrahedron `v`'s vertices in [`coordinate_order`]: what is computed from its corners in that
+/// order (centroid, probes, ball) depends on its four points only, not on a numbering.
+fn in_coordinate_order(points: &[[f64; 3]], mut v: [u32; 4]) -> [u32; 4] {
+    v.sort_by(|&a, &b| coordinate_order(&points[a as usize], &points[b as usize]));
+    v
+}
+
 /// The fixes `tets` ask for (each a live tetrahedron of `mesh` by id).
 pub(crate) fn fixes_of(
     spatial: &Spatial,
@@ -407,15 +396,7 @@ pub(crate) fn fixes_of(
 ) -> Vec<Fix> {
     tets.par_iter()
         .filter_map(|&v| {
-            // Vertices in coordinate order: what a tetrahedron asks for (and its rounded ball)
-            // depends on its four points only, not on how a tetrahedralization numbers them.
-            let mut v = v;
-            v.sort_by(|&a, &b| {
-                let (p, q) = (&points[a as usize], &points[b as usize]);
-                p[0].total_cmp(&q[0])
-                    .then(p[1].total_cmp(&q[1]))
-                    .then(p[2].total_cmp(&q[2]))
-            });
+            let v = in_coordinate_order(points, v);
             let pts = v.map(|i| points[i as usize]);
             nonconforming(spatial, features, &pts, &v, owners).map(|(point, on)| Fix {
                 ball: Ball::around(&pts),
@@ -430,13 +411,7 @@ pub(crate) fn fixes_of(
 /// obstacle any fix puts it on: what a round inserts, whatever order the fixes were found in.
 pub(crate) fn round_points(fixes: &[Fix]) -> Vec<([f64; 3], ObstacleId)> {
     let mut points: Vec<([f64; 3], ObstacleId)> = fixes.iter().map(|f| (f.point, f.on)).collect();
-    points.sort_by(|a, b| {
-        a.0[0]
-            .total_cmp(&b.0[0])
-            .then(a.0[1].total_cmp(&b.0[1]))
-            .then(a.0[2].total_cmp(&b.0[2]))
-            .then(a.1.cmp(&b.1))
-    });
+    points.sort_by(|a, b| coordinate_order(&a.0, &b.0).then(a.1.cmp(&b.1)));
     points.dedup_by(|a, b| a.0 == b.0);
     points
 }

@@ -39,7 +39,7 @@ use crate::sample2::{Interior, key, sample};
 use crate::scene::{
     Geometry, ObstacleId, Planar, Polygon, PolygonEdit, Scene, WallsMode, apply_edit, move_in_place,
 };
-use crate::{CoverError, DecomposeOptions, default_resolution};
+use crate::{CoverError, DecomposeOptions};
 
 /// Why an update was refused or failed. A refused update leaves the cover as it was.
 #[derive(Debug, thiserror::Error)]
@@ -130,11 +130,7 @@ impl IncrementalCover2 {
         let Geometry::Planar(plane) = &scene.geometry else {
             return Err(UpdateError::NotPlanar);
         };
-        let h = match options.resolution {
-            Some(h) if h.is_finite() && h > 0.0 => h,
-            Some(h) => return Err(CoverError::BadResolution(h).into()),
-            None => default_resolution(scene),
-        };
+        let h = crate::resolution(scene, options)?;
         let started = std::time::Instant::now();
         let samples = sample(plane, scene.walls, h);
         let segments: Vec<[u32; 2]> = samples.segments.iter().map(|s| s.ends).collect();

@@ -23,13 +23,15 @@ use smallvec::SmallVec;
 use finer_triangulate::{DelaunayMesh3, Insertion3, NO_NEIGHBOR};
 
 use crate::build3::{
-    Ball, Fix, MAX_ROUNDS, finish_spatial, fixes_of, refine_spatial, round_points,
+    Ball, Fix, MAX_ROUNDS, coordinate_order, finish_spatial, fixes_of, refine_spatial, round_points,
 };
 use crate::cover::{JointCover, PhaseClock};
 use crate::incremental::UpdateError;
-use crate::sample3::{complete_owners, edge_crossings, owner_tolerance, owners_of, sample_mesh};
-use crate::scene::{Geometry, ObstacleId, Scene, Spatial};
-use crate::{CoverError, DecomposeOptions, default_resolution};
+use crate::sample3::{
+    complete_owners, key, owner_tolerance, owners_of, sample_mesh, touching_crossings,
+};
+use crate::scene::{Geometry, Mesh, ObstacleId, Scene, Spatial};
+use crate::{CoverError, DecomposeOptions};
 
 /// What the last 3D update did, for benchmarks and tests.
 #[derive(Debug, Clone, PartialEq)]
@@ -113,16 +115,6 @@ pub struct IncrementalCover3 {
     last: UpdateStats3,
 }
 
-fn key(p: &[f64; 3]) -> [u64; 3] {
-    p.map(|x| (x + 0.0).to_bits())
-}
-
-fn lex(a: &[f64; 3], b: &[f64; 3]) -> std::cmp::Ordering {
-    a[0].total_cmp(&b[0])
-        .then(a[1].total_cmp(&b[1]))
-        .then(a[2].total_cmp(&b[2]))
-}
-
 /// An axis-aligned box, grown point by point.
 #[derive(Debug, Clone, Copy)]
 struct Zone {
@@ -171,11 +163,7 @@ impl IncrementalCover3 {
         let Geometry::Spatial(spatial) = &scene.geometry else {
             return Err(UpdateError::NotSpatial);
         };
-        let h = match options.resolution {
-            Some(h) if h.is_finite() && h > 0.0 => h,
-            Some(h) => return Err(CoverError::BadResolution(h).into()),
-            None => default_resolution(scene),
-        };
+        let h = crate::resolution(scene, options)?;
         let built = refine_spatial(scene, spatial, h, started, true)?;
         let mut points = HashMap::with_capacity(built.mesh.points().len());
         for (v, p) in built.mesh.points().iter().enumerate() {
@@ -288,41 +276,9 @@ impl IncrementalCover3 {
         let h = self.h;
         let tol = owner_tolerance(new_spatial);
         // 1. Which obstacles changed, and the old ids' new ids.
-        let new_by_name: BTreeMap<&str, usize> = new_spatial
-            .meshes
-            .iter()
-            .enumerate()
-            .map(|(i, m)| (m.name.as_str(), i))
-            .collect();
-        let old_by_name: BTreeMap<&str, usize> = old_spatial
-            .meshes
-            .iter()
-            .enumerate()
-            .map(|(i, m)| (m.name.as_str(), i))
-            .collect();
-        let same_mesh = |a: &crate::scene::Mesh, b: &crate::scene::Mesh| {
-            a.vertices == b.vertices && a.triangles == b.triangles && a.shape == b.shape
-        };
-        let changed_before: Vec<ObstacleId> = old_spatial
-            .meshes
-            .iter()
-            .filter(|m| {
-                new_by_name
-                    .get(m.name.as_str())
-                    .is_none_or(|&i| !same_mesh(m, &new_spatial.meshes[i]))
-            })
-            .map(|m| m.id)
-            .collect();
-        let changed: Vec<ObstacleId> = new_spatial
-            .meshes
-            .iter()
-            .filter(|m| {
-                old_by_name
-                    .get(m.name.as_str())
-                    .is_none_or(|&i| !same_mesh(m, &old_spatial.meshes[i]))
-            })
-            .map(|m| m.id)
-            .collect();
+        let old_by_name = by_name(old_spatial);
+        let changed_before = differing(old_spatial, new_spatial);
+        let changed = differing(new_spatial, old_spatial);
         let old_count = old_spatial.obstacle_count();
         let id_map: Vec<Option<ObstacleId>> = (0..=old_count as u32)
             .map(|i| {
@@ -380,39 +336,14 @@ impl IncrementalCover3 {
                 next.insert(k, Some(info));
             }
         }
-        // Old ids to new ids in everything kept.
-        for info in self.points.values_mut() {
-            info.origins = info
-                .origins
-                .iter()
-                .filter_map(|o| match o {
-                    None => Some(None),
-                    Some(o) => remap(*o).map(Some),
-                })
-                .collect();
-            info.on = info.on.and_then(remap);
-            info.crossings = remap_pairs(&info.crossings, &remap);
-        }
-        for slot in next.values_mut().flatten() {
-            slot.origins = slot
-                .origins
-                .iter()
-                .filter_map(|o| match o {
-                    None => Some(None),
-                    Some(o) => remap(*o).map(Some),
-                })
-                .collect();
-            slot.on = slot.on.and_then(remap);
-            slot.crossings = remap_pairs(&slot.crossings, &remap);
-        }
-        for list in &mut self.owners {
-            list.retain_mut(|o| match remap(*o) {
-                Some(n) => {
-                    *o = n;
-                    true
-                }
-                None => false,
-            });
+        // Old ids to new ids in everything kept (nothing to do when no id moved: a move).
+        let renumbered = id_map
+            .iter()
+            .enumerate()
+            .skip(1)
+            .any(|(i, o)| *o != Some(ObstacleId(i as u32)));
+        if renumbered {
+            renumber(&mut self.points, &mut self.owners, &remap, &mut next);
         }
         let mut fixes = std::mem::take(&mut self.fixes);
         for round in &mut fixes {
@@ -431,21 +362,8 @@ impl IncrementalCover3 {
             match old {
                 Some(i) if keep => features.push(self.features.get(i).cloned().unwrap_or_default()),
                 _ => {
-                    let points = &self.points;
-                    let next_ref = &mut next;
                     let f = sample_mesh(m, h, |x| {
-                        let k = key(&x);
-                        let entry = next_ref.entry(k).or_insert_with(|| points.get(&k).cloned());
-                        let info = entry.get_or_insert_with(|| PointInfo {
-                            p: x,
-                            vertex: u32::MAX,
-                            round: 0,
-                            on: None,
-                            origins: SmallVec::new(),
-                            crossings: SmallVec::new(),
-                        });
-                        info.round = 0;
-                        info.on = None;
+                        let info = sample_record(&mut next, &self.points, x);
                         if !info.origins.contains(&Some(m.id)) {
                             info.origins.push(Some(m.id));
                         }
@@ -455,35 +373,13 @@ impl IncrementalCover3 {
             }
         }
         // Crossings of the changed obstacles' feature edges with those of obstacles they touch.
-        let of = |o: ObstacleId| (o.0 as usize).checked_sub(1).and_then(|i| features.get(i));
-        for &pair in &new_spatial.touching {
-            let [a, c] = pair;
-            if !changed.contains(&a) && !changed.contains(&c) {
-                continue;
+        let wanted = |[a, c]: [ObstacleId; 2]| changed.contains(&a) || changed.contains(&c);
+        touching_crossings(new_spatial, &features, wanted, |x, pair| {
+            let info = sample_record(&mut next, &self.points, x);
+            if !info.crossings.contains(&pair) {
+                info.crossings.push(pair);
             }
-            let (Some(fa), Some(fc)) = (of(a), of(c)) else {
-                continue;
-            };
-            edge_crossings(fa, fc, tol, |x| {
-                let k = key(&x);
-                let entry = next
-                    .entry(k)
-                    .or_insert_with(|| self.points.get(&k).cloned());
-                let info = entry.get_or_insert_with(|| PointInfo {
-                    p: x,
-                    vertex: u32::MAX,
-                    round: 0,
-                    on: None,
-                    origins: SmallVec::new(),
-                    crossings: SmallVec::new(),
-                });
-                info.round = 0;
-                info.on = None;
-                if !info.crossings.contains(&pair) {
-                    info.crossings.push(pair);
-                }
-            });
-        }
+        });
         // Drop records equal to the old ones.
         next.retain(|k, v| self.points.get(k) != v.as_ref());
         clock.lap("sampling");
@@ -625,7 +521,7 @@ impl IncrementalCover3 {
             .iter()
             .filter_map(|k| self.points.get(k))
             .collect();
-        near.sort_by(|a, b| lex(&a.p, &b.p));
+        near.sort_by(|a, b| coordinate_order(&a.p, &b.p));
         for info in near {
             self.owners[info.vertex as usize] = owners_now(new_spatial, info, tol);
         }
@@ -684,7 +580,7 @@ impl IncrementalCover3 {
                     .filter(|i| i.round == round || (!exactly && i.round < round)),
             )
             .collect();
-        out.sort_by(|a, b| lex(&a.p, &b.p));
+        out.sort_by(|a, b| coordinate_order(&a.p, &b.p));
         out
     }
 
@@ -1019,6 +915,90 @@ fn owners_now(spatial: &Spatial, info: &PointInfo, tol: f64) -> Vec<ObstacleId> 
             list
         }
     }
+}
+
+/// Puts the obstacle ids held by `points`, `next` and the vertex `owners`
+/// through `remap` (old ids to new, `None` for an obstacle that went).
+fn renumber(
+    points: &mut HashMap<[u64; 3], PointInfo>,
+    owners: &mut [Vec<ObstacleId>],
+    remap: &impl Fn(ObstacleId) -> Option<ObstacleId>,
+    next: &mut HashMap<[u64; 3], Option<PointInfo>>,
+) {
+    for info in points.values_mut().chain(next.values_mut().flatten()) {
+        info.origins = info
+            .origins
+            .iter()
+            .filter_map(|o| match o {
+                None => Some(None),
+                Some(o) => remap(*o).map(Some),
+            })
+            .collect();
+        info.on = info.on.and_then(remap);
+        info.crossings = remap_pairs(&info.crossings, remap);
+    }
+    for list in owners {
+        list.retain_mut(|o| match remap(*o) {
+            Some(n) => {
+                *o = n;
+                true
+            }
+            None => false,
+        });
+    }
+}
+
+/// Whether two obstacle meshes are the same.
+fn same_mesh(a: &Mesh, b: &Mesh) -> bool {
+    a.vertices == b.vertices && a.triangles == b.triangles && a.shape == b.shape
+}
+
+/// The mesh index of each obstacle name.
+fn by_name(spatial: &Spatial) -> BTreeMap<&str, usize> {
+    spatial
+        .meshes
+        .iter()
+        .enumerate()
+        .map(|(i, m)| (m.name.as_str(), i))
+        .collect()
+}
+
+/// The obstacles of `from` that `to` lacks or has with another mesh (matched by name).
+fn differing(from: &Spatial, to: &Spatial) -> Vec<ObstacleId> {
+    let names = by_name(to);
+    from.meshes
+        .iter()
+        .filter(|m| {
+            names
+                .get(m.name.as_str())
+                .is_none_or(|&i| !same_mesh(m, &to.meshes[i]))
+        })
+        .map(|m| m.id)
+        .collect()
+}
+
+/// The record of sample `x` after the edit, created blank (or copied from the old record) on
+/// first use, and made a sample whatever the point was before.
+fn sample_record<'a>(
+    next: &'a mut HashMap<[u64; 3], Option<PointInfo>>,
+    points: &HashMap<[u64; 3], PointInfo>,
+    x: [f64; 3],
+) -> &'a mut PointInfo {
+    let k = key(&x);
+    let info = next
+        .entry(k)
+        .or_insert_with(|| points.get(&k).cloned())
+        .get_or_insert_with(|| PointInfo {
+            p: x,
+            vertex: u32::MAX,
+            round: 0,
+            on: None,
+            origins: SmallVec::new(),
+            crossings: SmallVec::new(),
+        });
+    info.round = 0;
+    info.on = None;
+    info
 }
 
 /// `pairs` in new obstacle ids, without the pairs an obstacle of which went away.

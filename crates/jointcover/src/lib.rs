@@ -128,13 +128,19 @@ pub fn default_resolution(scene: &Scene) -> f64 {
 /// ```
 pub fn decompose(scene: &Scene, options: &DecomposeOptions) -> Result<JointCover, CoverError> {
     let started = std::time::Instant::now();
-    let h = match options.resolution {
-        Some(h) if h.is_finite() && h > 0.0 => h,
-        Some(h) => return Err(CoverError::BadResolution(h)),
-        None => default_resolution(scene),
-    };
+    let h = resolution(scene, options)?;
     match &scene.geometry {
         Geometry::Planar(plane) => build2::decompose_planar(scene, plane, h, started),
         Geometry::Spatial(space) => build3::decompose_spatial(scene, space, h, started),
+    }
+}
+
+/// The resolution `options` ask for on `scene`: the given one if it is finite and positive,
+/// else [`default_resolution`].
+pub(crate) fn resolution(scene: &Scene, options: &DecomposeOptions) -> Result<f64, CoverError> {
+    match options.resolution {
+        Some(h) if h.is_finite() && h > 0.0 => Ok(h),
+        Some(h) => Err(CoverError::BadResolution(h)),
+        None => Ok(default_resolution(scene)),
     }
 }

@@ -22,9 +22,15 @@ pub(crate) struct Samples3 {
     /// For each obstacle mesh (index = id - 1), its feature edges: where two of its faces meet
     /// at an angle.
     pub(crate) feature_edges: Vec<Vec<[[f64; 3]; 2]>>,
+    /// When kept ([`sample`]'s `keep`): each sampler's points, with the obstacle or wall whose
+    /// sampler made it (`None` for the box's unowned clip points), in sampling order.
+    pub(crate) origins: Vec<([f64; 3], Option<ObstacleId>)>,
+    /// When kept: the edge crossings ([`touching_crossings`]), with their pair.
+    pub(crate) crossings: Vec<([f64; 3], [ObstacleId; 2])>,
 }
 
-fn key(p: &[f64; 3]) -> [u64; 3] {
+/// A point's coordinates as bits, `-0.0` counted as `0.0`: the identity of a sample.
+pub(crate) fn key(p: &[f64; 3]) -> [u64; 3] {
     [
         (p[0] + 0.0).to_bits(),
         (p[1] + 0.0).to_bits(),
@@ -35,10 +41,18 @@ fn key(p: &[f64; 3]) -> [u64; 3] {
 struct Builder {
     out: Samples3,
     index: HashMap<[u64; 3], u32>,
+    keep: bool,
 }
 
 impl Builder {
     fn add(&mut self, p: [f64; 3], owner: Option<ObstacleId>) {
+        if self.keep {
+            self.out.origins.push((p, owner));
+        }
+        self.insert(p, owner);
+    }
+
+    fn insert(&mut self, p: [f64; 3], owner: Option<ObstacleId>) {
         let next = self.out.points.len() as u32;
         let i = *self.index.entry(key(&p)).or_insert(next);
         if i == next {
@@ -225,37 +239,61 @@ fn rectangle(m: &crate::scene::Mesh, facet: &[usize]) -> Option<[[f64; 3]; 4]> {
 }
 
 /// Samples every obstacle surface and wall of `spatial` at spacing at most `h`, with feature
-/// edges (where two faces of an obstacle meet at an angle) at spacing `h / 2`.
-pub(crate) fn sample(spatial: &Spatial, walls: WallsMode, h: f64) -> Samples3 {
+/// edges (where two faces of an obstacle meet at an angle) at spacing `h / 2`, and the edge
+/// crossings of touching obstacles; records who made each point when `keep`.
+pub(crate) fn sample(spatial: &Spatial, walls: WallsMode, h: f64, keep: bool) -> Samples3 {
     let mut b = Builder {
         out: Samples3::default(),
         index: HashMap::new(),
+        keep,
     };
     for m in &spatial.meshes {
         let features = sample_mesh(m, h, |x| b.add(x, Some(m.id)));
         b.out.feature_edges.push(features);
     }
     sample_box(spatial, walls, h, |x, owner| b.add(x, owner));
-    let tol = owner_tolerance(spatial);
-    for &[a, c] in &spatial.touching {
-        let of = |o: ObstacleId| {
-            (o.0 as usize)
-                .checked_sub(1)
-                .and_then(|i| b.out.feature_edges.get(i).cloned())
-        };
-        let (Some(fa), Some(fc)) = (of(a), of(c)) else {
-            continue;
-        };
-        edge_crossings(&fa, &fc, tol, |x| {
-            b.add(x, Some(a));
-            b.add(x, Some(c));
-        });
+    let mut crossings = Vec::new();
+    touching_crossings(
+        spatial,
+        &b.out.feature_edges,
+        |_| true,
+        |x, pair| {
+            crossings.push((x, pair));
+        },
+    );
+    for &(x, [a, c]) in &crossings {
+        b.insert(x, Some(a));
+        b.insert(x, Some(c));
     }
     let mut out = b.out;
+    if keep {
+        out.crossings = crossings;
+    }
+    let tol = owner_tolerance(spatial);
     for (p, owners) in out.points.iter().zip(out.owners.iter_mut()) {
         complete_owners(spatial, p, owners, tol);
     }
     out
+}
+
+/// The crossings ([`edge_crossings`]) of every pair of touching obstacles `wanted` accepts,
+/// with the pair, `features` being each obstacle mesh's feature edges (index = id - 1; walls
+/// have none).
+pub(crate) fn touching_crossings(
+    spatial: &Spatial,
+    features: &[Vec<[[f64; 3]; 2]>],
+    mut wanted: impl FnMut([ObstacleId; 2]) -> bool,
+    mut add: impl FnMut([f64; 3], [ObstacleId; 2]),
+) {
+    let tol = owner_tolerance(spatial);
+    let of = |o: ObstacleId| (o.0 as usize).checked_sub(1).and_then(|i| features.get(i));
+    for &pair in &spatial.touching {
+        if let (Some(fa), Some(fc)) = (of(pair[0]), of(pair[1]))
+            && wanted(pair)
+        {
+            edge_crossings(fa, fc, tol, |x| add(x, pair));
+        }
+    }
 }
 
 /// Where a feature edge of one obstacle crosses a feature edge of another that touches it

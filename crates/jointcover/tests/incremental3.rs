@@ -7,7 +7,7 @@ mod cover_support;
 
 use cover_support::{CELL3, config, identical, scene3_with};
 use finer_jointcover::scene::{ObstacleId, Scene};
-use finer_jointcover::{DecomposeOptions, IncrementalCover3, UpdateError, decompose};
+use finer_jointcover::{DecomposeOptions, IncrementalCover3, UpdateError, UpdateStats3, decompose};
 use proptest::prelude::*;
 
 /// A room of named boxes (names stay with their boxes across edits).
@@ -106,6 +106,27 @@ fn options() -> DecomposeOptions {
     }
 }
 
+/// Updates `inc` to `scene` and checks the result against a rebuild at `options`: the same
+/// cover and refinement rounds, reached without falling back to a rebuild. Returns what the
+/// update did.
+fn update_and_compare(
+    inc: &mut IncrementalCover3,
+    scene: &Scene,
+    options: &DecomposeOptions,
+) -> Result<UpdateStats3, TestCaseError> {
+    inc.update(scene)
+        .map_err(|e| TestCaseError::fail(e.to_string()))?;
+    let stats = inc.last_update().clone();
+    prop_assert!(!stats.rebuilt, "the update fell back to a rebuild");
+    let fresh = decompose(scene, options).map_err(|e| TestCaseError::fail(e.to_string()))?;
+    identical(inc.cover(), &fresh)?;
+    prop_assert_eq!(
+        inc.cover().stats.refinement_rounds,
+        fresh.stats.refinement_rounds
+    );
+    Ok(stats)
+}
+
 proptest! {
     #![proptest_config(config(12))]
 
@@ -129,13 +150,7 @@ proptest! {
             let Some(next) = apply(&room, e, serial) else { continue };
             // Edits the loader refuses (overlap, outside the bounds) are not updates.
             let Ok(scene) = next.scene() else { continue };
-            inc.update(&scene).unwrap();
-            let fresh = decompose(&scene, &options()).unwrap();
-            identical(inc.cover(), &fresh)?;
-            prop_assert_eq!(
-                inc.cover().stats.refinement_rounds,
-                fresh.stats.refinement_rounds
-            );
+            update_and_compare(&mut inc, &scene, &options())?;
             room = next;
         }
     }
@@ -165,11 +180,7 @@ fn edits_of_a_room_with_pillars_give_the_rebuilt_cover() {
     for (serial, e) in steps.iter().enumerate() {
         room = apply(&room, e, serial).unwrap();
         let scene = room.scene().unwrap();
-        inc.update(&scene).unwrap();
-        let stats = inc.last_update().clone();
-        assert!(!stats.rebuilt, "step {serial} fell back to a rebuild");
-        let fresh = decompose(&scene, &options()).unwrap();
-        identical(inc.cover(), &fresh).unwrap();
+        let stats = update_and_compare(&mut inc, &scene, &options()).unwrap();
         if serial == 0 {
             assert_eq!(stats.changed, vec![ObstacleId(3)]);
             assert!(
@@ -251,21 +262,13 @@ fn edits_in_a_large_room_are_replayed_locally() {
     for (serial, e) in steps.iter().enumerate() {
         room = apply(&room, e, serial).unwrap();
         let scene = room.scene().unwrap();
-        inc.update(&scene).unwrap();
-        let stats = inc.last_update().clone();
-        assert!(!stats.rebuilt, "step {serial} fell back to a rebuild");
+        let stats = update_and_compare(&mut inc, &scene, &fine).unwrap();
         // A move stays local (summed over attempts, below the room's point count: no attempt
         // took the whole room); a removal leaves a hole whose big empty balls may need it all.
         assert!(
             matches!(e, Edit::Remove(_)) || stats.local_points < total,
             "step {serial} tetrahedralized {} points again, of {total}",
             stats.local_points
-        );
-        let fresh = decompose(&scene, &fine).unwrap();
-        identical(inc.cover(), &fresh).unwrap();
-        assert_eq!(
-            inc.cover().stats.refinement_rounds,
-            fresh.stats.refinement_rounds
         );
     }
 }
@@ -303,15 +306,7 @@ fn edits_of_prisms_and_meshes_give_the_rebuilt_cover() {
     let mut inc = IncrementalCover3::new(&scene(0.0, true), &opts).unwrap();
     for (dx, with_mesh) in [(0.15, true), (0.15, false), (-0.1, true)] {
         let edited = scene(dx, with_mesh);
-        inc.update(&edited).unwrap();
-        let stats = inc.last_update();
-        assert!(!stats.rebuilt);
+        let stats = update_and_compare(&mut inc, &edited, &opts).unwrap();
         assert!(stats.points_removed + stats.points_inserted > 0);
-        let fresh = decompose(&edited, &opts).unwrap();
-        identical(inc.cover(), &fresh).unwrap();
-        assert_eq!(
-            inc.cover().stats.refinement_rounds,
-            fresh.stats.refinement_rounds
-        );
     }
 }
