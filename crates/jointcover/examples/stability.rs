@@ -2,7 +2,8 @@
 //! at the default resolution `h` and at `h / f` (development aid).
 //!
 //! `cargo run --release -p finer-jointcover --example stability -- [SCENE ...] [--base B] [--f F ...]`
-//! (compares h / B with h / (B F) for each F; `h` the default resolution)
+//! (compares h / B with h / (B F) for each F; `h` the default resolution; SCENE a bundled
+//! scene's name or a scene file)
 use std::collections::BTreeSet;
 
 use finer_jointcover::{DecomposeOptions, JointCover, decompose, default_resolution};
@@ -78,10 +79,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         factors.push(2.0);
     }
     for name in &names {
-        let Some(scene) = finer_jointcover::bundled::load(name) else {
-            continue;
+        let scene = match finer_jointcover::bundled::load(name) {
+            Some(scene) => scene?,
+            None => finer_jointcover::scene::Scene::load(std::path::Path::new(name))?,
         };
-        let scene = scene?;
         let h = default_resolution(&scene) / base_factor;
         let t = std::time::Instant::now();
         let base = decompose(

@@ -8,7 +8,7 @@ use num_bigint::BigInt;
 use crate::graph::{ObstacleGraph, RegionComplex};
 use crate::label::{RegionLabel, paper_label};
 use crate::mesh::{CellMesh, NONE};
-use crate::regions::{RawRegion, SetTable, cell_sets, flood_regions};
+use crate::regions::{RawRegion, SetTable, absorb_fragments, cell_sets, flood_regions};
 use crate::scene::ObstacleId;
 
 /// Index of a region in [`JointCover::regions`].
@@ -191,6 +191,11 @@ pub(crate) fn assemble(
     let set_of = cell_sets(&mesh, &mut table);
     clock.lap("adjacency sets");
     let raw = flood_regions(&mesh, &set_of);
+    let raw = if mesh.dim == 3 {
+        absorb_fragments(&mesh, raw, &table.sets)
+    } else {
+        raw
+    };
     clock.lap("regions");
     let (regions, region_of) = order_regions(&mesh, &table, raw);
     clock.lap("labels");

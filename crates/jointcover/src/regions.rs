@@ -13,6 +13,14 @@
 //! necessary condition. A region with `χ ≠ 1` (a band around a pillar standing on the floor, a
 //! shell around a floating box) is split by breadth-first distance from a seed cell into a near
 //! and a far part, repeatedly, until every part has `χ = 1`.
+//!
+//! In 3D, [`absorb_fragments`] then removes *sampling fragments*: a component that touches a
+//! larger component of the same set at a vertex or edge but shares no face with it is a piece
+//! of the same sheet of the medial structure, cut off where the sheet is narrower than the
+//! samples (at its tips, where it ends in a point equidistant from four obstacles). Whether
+//! such a piece is separate depends on the sampling, so halving `h` made and unmade extra
+//! labelled copies of the set; the piece joins a neighbour whose set contains its own, so
+//! every cell still lies in a region whose set holds all its vertices' obstacles.
 
 use std::collections::{BTreeMap, VecDeque};
 
@@ -455,4 +463,117 @@ fn longest_axis(dim: usize, points: &[[f64; 3]]) -> usize {
     (0..dim)
         .max_by(|&a, &b| (hi[a] - lo[a]).total_cmp(&(hi[b] - lo[b])))
         .unwrap_or(0)
+}
+
+/// 3D: absorbs *sampling fragments* into a neighbouring region. A fragment is a component of
+/// free cells with set `S`, not cut by the contractibility split, that shares a vertex but no
+/// face with a larger component of the same set `S` (ties: the later one): one sheet of the
+/// medial structure, cut apart where it is narrower than the samples (near its tips and
+/// narrow necks), so whether the piece is separate depends on the sampling. Its cells join
+/// the region it shares most faces with among those whose set contains `S`, when the union
+/// stays contractible; if none does, it stays a region. `sets` are the interned sets.
+pub(crate) fn absorb_fragments(
+    mesh: &impl Cells,
+    raw: Vec<RawRegion>,
+    sets: &[Vec<ObstacleId>],
+) -> Vec<RawRegion> {
+    let mut raw = raw;
+    let mut label = vec![NONE; mesh.count()];
+    for (i, r) in raw.iter().enumerate() {
+        for &c in &r.cells {
+            label[c as usize] = i as u32;
+        }
+    }
+    // Regions by set, and the sorted vertices of the regions whose set has more than one.
+    let mut by_set: BTreeMap<u32, Vec<usize>> = BTreeMap::new();
+    for (i, r) in raw.iter().enumerate() {
+        by_set.entry(r.set).or_default().push(i);
+    }
+    let vertices = |r: &RawRegion| {
+        let mut v: Vec<u32> = r
+            .cells
+            .iter()
+            .flat_map(|&c| mesh.corners(c).iter().copied())
+            .collect();
+        v.sort_unstable();
+        v.dedup();
+        v
+    };
+    let touch = |a: &[u32], b: &[u32]| {
+        let (mut i, mut j) = (0, 0);
+        while i < a.len() && j < b.len() {
+            match a[i].cmp(&b[j]) {
+                std::cmp::Ordering::Less => i += 1,
+                std::cmp::Ordering::Greater => j += 1,
+                std::cmp::Ordering::Equal => return true,
+            }
+        }
+        false
+    };
+    let mut fragments: Vec<usize> = Vec::new();
+    for members in by_set.values().filter(|m| m.len() > 1) {
+        let verts: Vec<Vec<u32>> = members.iter().map(|&i| vertices(&raw[i])).collect();
+        for (a, &i) in members.iter().enumerate() {
+            if raw[i].split {
+                continue;
+            }
+            let bigger = |j: usize| {
+                (raw[j].cells.len(), std::cmp::Reverse(j))
+                    > (raw[i].cells.len(), std::cmp::Reverse(i))
+            };
+            if members
+                .iter()
+                .enumerate()
+                .any(|(b, &j)| j != i && bigger(j) && touch(&verts[a], &verts[b]))
+            {
+                fragments.push(i);
+            }
+        }
+    }
+    fragments.sort_by_key(|&i| (raw[i].cells.len(), i));
+    let mut gone = vec![false; raw.len()];
+    for f in fragments {
+        let mut shared: BTreeMap<u32, usize> = BTreeMap::new();
+        for &c in &raw[f].cells {
+            for &nb in mesh.adjacent(c) {
+                if nb != NONE && label[nb as usize] != NONE && label[nb as usize] != f as u32 {
+                    *shared.entry(label[nb as usize]).or_insert(0) += 1;
+                }
+            }
+        }
+        let own = &sets[raw[f].set as usize];
+        let holds = |t: u32| {
+            let theirs = &sets[raw[t as usize].set as usize];
+            own.iter().all(|o| theirs.binary_search(o).is_ok())
+        };
+        let mut candidates: Vec<(usize, u32)> = shared
+            .into_iter()
+            .filter(|&(l, _)| holds(l))
+            .map(|(l, n)| (n, l))
+            .collect();
+        candidates.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
+        let cells = raw[f].cells.clone();
+        for (_, target) in candidates {
+            let t = target as usize;
+            for &c in &cells {
+                label[c as usize] = target;
+            }
+            let mut merged = raw[t].cells.clone();
+            merged.extend_from_slice(&cells);
+            merged.sort_unstable();
+            if euler_of(mesh, &label, target, &merged) == 1 {
+                raw[t].cells = merged;
+                gone[f] = true;
+                break;
+            }
+            for &c in &cells {
+                label[c as usize] = f as u32;
+            }
+        }
+    }
+    raw.into_iter()
+        .zip(gone)
+        .filter(|(_, g)| !g)
+        .map(|(r, _)| r)
+        .collect()
 }

@@ -7,12 +7,14 @@
 //! floor}` against `{box, wall-y-min, ceiling}`) are left out: the two regions meet only near
 //! a point where four obstacles are equally near, and whether their cells share a face there or
 //! are separated by the four-obstacle region is decided by the sampling at every resolution
-//! (docs/jointcover.md, "What is unstable").
+//! (docs/jointcover.md, "Stability").
 //!
-//! Not invariant yet (measured, see docs/jointcover.md): `box-room-3d` from `h / 2` to `h / 4`
-//! (a one-cell `{wall-x-min, wall-y-min}` sliver at the room corner's medial vertex appears
-//! when the wall grids pass through its tangent points), and `two-pillars-3d` at any of `h`,
-//! `h / 2`, `h / 4`.
+//! Not invariant yet (measured, see docs/jointcover.md, "Stability"): the bundled
+//! `two-pillars-3d` at any of `h`, `h / 2`, `h / 4`. Its numbers put five obstacles nearly on
+//! one ball: about `(2, 6, 2)` `wall-x-min`, `wall-y-max`, the floor and the ceiling are at 2
+//! and the tall pillar's edge at 2.0125; two more such spots have margins of about 0.006 and
+//! 0.014 (measured at cell circumcentres). Their medial features are far below any usable `h`.
+//! The same pillars in a room of height 4.37 are invariant in labels and `G_A` (tested below).
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -48,10 +50,13 @@ fn stable(c: &JointCover) -> (Stable, usize) {
 }
 
 fn cover_at(name: &str, divide: f64) -> JointCover {
-    let scene = bundled::load(name).unwrap().unwrap();
-    let h = default_resolution(&scene) / divide;
+    cover_of(&bundled::load(name).unwrap().unwrap(), divide)
+}
+
+fn cover_of(scene: &finer_jointcover::scene::Scene, divide: f64) -> JointCover {
+    let h = default_resolution(scene) / divide;
     decompose(
-        &scene,
+        scene,
         &DecomposeOptions {
             resolution: Some(h),
         },
@@ -95,6 +100,46 @@ fn box_room_3d_is_invariant_from_the_default_h_to_h_over_2() {
     );
     assert!(!a.1.is_empty());
     eprintln!("box-room-3d: diagonal portals {da} at h, {db} at h/2");
+}
+
+/// The box in the room from `h / 2` to `h / 4`. At `h / 4` the wall grids pass through the
+/// points where the ball of radius 2 about `(2, 2, 2)` touches `wall-x-min`, `wall-y-min`, the
+/// floor and the ceiling, and the tip of the `{wall-x-min, wall-y-min}` sheet there came out as
+/// a separate one-cell region; it is absorbed as a sampling fragment (`regions.rs`,
+/// `absorb_fragments`), without which this test fails.
+#[test]
+fn box_room_3d_is_invariant_from_h_over_2_to_h_over_4() {
+    let (a, _) = stable(&cover_at("box-room-3d", 2.0));
+    let (b, _) = stable(&cover_at("box-room-3d", 4.0));
+    assert!(a == b, "h/2 against h/4: {}", describe(&a, &b));
+}
+
+/// The bundled two pillars with platforms, in a room of height 4.37 instead of 4 (the tall
+/// pillar still reaching the ceiling): labels and `G_A` are invariant from the default `h` to
+/// `h / 2`. (Without absorbing sampling fragments, two one-cell regions differ.)
+#[test]
+fn two_pillars_in_a_taller_room_labels_and_g_a_survive_halving_h() {
+    let text = include_str!("../scenes/two-pillars-3d.scene.json")
+        .replace(r#""max": [10, 8, 4]"#, r#""max": [10, 8, 4.37]"#)
+        .replace(r#""max": [3.8, 4.2, 4]"#, r#""max": [3.8, 4.2, 4.37]"#);
+    let scene = finer_jointcover::scene::Scene::from_json_str(&text, None).unwrap();
+    let (tall, ceiling) = (
+        scene.id_of("pillar-tall").unwrap(),
+        scene.id_of("wall-z-max").unwrap(),
+    );
+    assert!(
+        scene
+            .touching()
+            .contains(&[tall.min(ceiling), tall.max(ceiling)])
+    );
+    let (a, _) = stable(&cover_of(&scene, 1.0));
+    let (b, _) = stable(&cover_of(&scene, 2.0));
+    assert!(
+        a.0 == b.0 && a.1 == b.1,
+        "h against h/2: {}",
+        describe(&a, &b)
+    );
+    assert!(a.0.len() >= 100, "{} regions", a.0.len());
 }
 
 /// Three boxes, two of them 0.15 apart: labels and `G_A` are invariant from the default `h`.

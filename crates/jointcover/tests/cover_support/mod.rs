@@ -786,14 +786,20 @@ pub fn check_structure(cover: &JointCover, rel: f64) {
         let m: f64 = members[i].iter().map(|&c| mesh.measure(c)).sum();
         assert!((m - region.measure).abs() <= 1e-9 * m.max(1e-300));
         sum += region.measure;
-        // Every cell has the region's adjacency set.
+        // Every cell has the region's adjacency set; in 3D, a cell of an absorbed sampling
+        // fragment may have a smaller one, which is then the set of another region (the one
+        // the fragment was cut from).
         for &c in &members[i] {
-            assert_eq!(
-                cell_set(cover, c),
-                region.label.obstacles,
-                "cell {c} of region {} has another adjacency set",
-                region.label
-            );
+            let own = cell_set(cover, c);
+            if own != region.label.obstacles {
+                assert!(
+                    cover.dim() == 3
+                        && own.iter().all(|o| region.label.obstacles.contains(o))
+                        && cover.regions.iter().any(|r| r.label.obstacles == own),
+                    "cell {c} of region {} has another adjacency set {own:?}",
+                    region.label
+                );
+            }
         }
     }
     assert!(
