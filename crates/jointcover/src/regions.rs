@@ -12,7 +12,9 @@
 //! `χ = 1 − b1 + b2`, so `χ ≠ 1` always means a loop or a void, and `χ = 1` is checked as the
 //! necessary condition. A region with `χ ≠ 1` (a band around a pillar standing on the floor, a
 //! shell around a floating box) is split by breadth-first distance from a seed cell into a near
-//! and a far part, repeatedly, until every part has `χ = 1`.
+//! and a far part, repeatedly, until every part has `χ = 1`; then pieces are merged back
+//! pairwise while a union stays contractible (how many cuts the distance rule makes depends on
+//! the sampling; the merge keeps only those the loops need).
 //!
 //! In 3D, [`absorb_fragments`] then removes *sampling fragments*: a component that touches a
 //! larger component of the same set at a vertex or edge but shares no face with it is a piece
@@ -345,6 +347,7 @@ fn split_until_contractible(
         merge_fragments(mesh, label, &mut pieces, part.len());
         todo.extend(pieces);
     }
+    merge_pieces(mesh, label, &mut done);
     done
 }
 
@@ -576,4 +579,65 @@ pub(crate) fn absorb_fragments(
         .filter(|(_, g)| !g)
         .map(|(r, _)| r)
         .collect()
+}
+
+/// Merges split pieces back while two face-adjacent ones have a contractible union: smallest
+/// piece first, into the neighbour it shares most faces with (ties: the lower label). The cut
+/// by distance can leave more pieces than needed (a part whose first cut left a loop is cut
+/// again), and how many depends on the sampling; this keeps only the cuts the loops need.
+fn merge_pieces(mesh: &impl Cells, label: &mut [u32], done: &mut Vec<RawRegion>) {
+    loop {
+        let ids: BTreeMap<u32, usize> = done
+            .iter()
+            .enumerate()
+            .map(|(i, r)| (label[r.cells[0] as usize], i))
+            .collect();
+        let mut order: Vec<usize> = (0..done.len()).collect();
+        order.sort_by_key(|&i| (done[i].cells.len(), done[i].cells[0]));
+        let mut merged = None;
+        'pieces: for &i in &order {
+            if !done[i].contractible {
+                continue;
+            }
+            let own = label[done[i].cells[0] as usize];
+            let mut shared: BTreeMap<u32, usize> = BTreeMap::new();
+            for &c in &done[i].cells {
+                for &nb in mesh.adjacent(c) {
+                    if nb != NONE
+                        && label[nb as usize] != own
+                        && ids.contains_key(&label[nb as usize])
+                    {
+                        *shared.entry(label[nb as usize]).or_insert(0) += 1;
+                    }
+                }
+            }
+            let mut candidates: Vec<(usize, u32)> =
+                shared.into_iter().map(|(l, n)| (n, l)).collect();
+            candidates.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
+            for (_, target) in candidates {
+                let j = ids[&target];
+                if !done[j].contractible {
+                    continue;
+                }
+                for &c in &done[i].cells {
+                    label[c as usize] = target;
+                }
+                let mut union = done[j].cells.clone();
+                union.extend_from_slice(&done[i].cells);
+                union.sort_unstable();
+                if euler_of(mesh, label, target, &union) == 1 {
+                    merged = Some((i, j, union));
+                    break 'pieces;
+                }
+                for &c in &done[i].cells {
+                    label[c as usize] = own;
+                }
+            }
+        }
+        let Some((i, j, union)) = merged else {
+            return;
+        };
+        done[j].cells = union;
+        done.remove(i);
+    }
 }

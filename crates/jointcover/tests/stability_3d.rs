@@ -14,7 +14,8 @@
 //! one ball: about `(2, 6, 2)` `wall-x-min`, `wall-y-max`, the floor and the ceiling are at 2
 //! and the tall pillar's edge at 2.0125; two more such spots have margins of about 0.006 and
 //! 0.014 (measured at cell circumcentres). Their medial features are far below any usable `h`.
-//! The same pillars in a room of height 4.37 are invariant in labels and `G_A` (tested below).
+//! The same pillars in a room of height 4.37 are invariant in labels and `G_A` from `h` to
+//! `h / 2` to `h / 4` (tested below).
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -116,7 +117,9 @@ fn box_room_3d_is_invariant_from_h_over_2_to_h_over_4() {
 
 /// The bundled two pillars with platforms, in a room of height 4.37 instead of 4 (the tall
 /// pillar still reaching the ceiling): labels and `G_A` are invariant from the default `h` to
-/// `h / 2`. (Without absorbing sampling fragments, two one-cell regions differ.)
+/// `h / 2` and from `h / 2` to `h / 4`. Without absorbing sampling fragments two one-cell
+/// regions differ at `h`; without merging split pieces back, the `{pillar-short, platform-b}`
+/// ring is cut into three pieces at `h / 4` and two above.
 #[test]
 fn two_pillars_in_a_taller_room_labels_and_g_a_survive_halving_h() {
     let text = include_str!("../scenes/two-pillars-3d.scene.json")
@@ -134,10 +137,16 @@ fn two_pillars_in_a_taller_room_labels_and_g_a_survive_halving_h() {
     );
     let (a, _) = stable(&cover_of(&scene, 1.0));
     let (b, _) = stable(&cover_of(&scene, 2.0));
+    let (c, _) = stable(&cover_of(&scene, 4.0));
     assert!(
         a.0 == b.0 && a.1 == b.1,
         "h against h/2: {}",
         describe(&a, &b)
+    );
+    assert!(
+        b.0 == c.0 && b.1 == c.1,
+        "h/2 against h/4: {}",
+        describe(&b, &c)
     );
     assert!(a.0.len() >= 100, "{} regions", a.0.len());
 }
