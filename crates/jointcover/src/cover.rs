@@ -36,6 +36,9 @@ pub struct Region {
     pub contractible: bool,
     /// Whether it is a part of a non-contractible component that was split.
     pub split: bool,
+    /// How many of its cells were absorbed from *sampling fragments* (3D): cut-off pieces of
+    /// another region with a smaller adjacency set (docs/jointcover.md, "Regions"). 0 in 2D.
+    pub absorbed: usize,
     /// For a region enclosed by its single obstacle (a cavity), its 1-based hole number.
     pub hole: Option<u32>,
     /// Portals on its boundary, ascending.
@@ -333,6 +336,7 @@ fn order_regions(
             cells: s.raw.cells.len(),
             contractible: s.raw.contractible,
             split: s.raw.split,
+            absorbed: s.raw.absorbed,
             hole: None,
             portals: Vec::new(),
         });

@@ -268,6 +268,7 @@ pub(crate) fn reassemble(
             cells: f.cells.len(),
             contractible: f.contractible,
             split: f.split,
+            absorbed: 0,
             hole: None,
             portals: Vec::new(),
         })
@@ -283,6 +284,7 @@ pub(crate) fn reassemble(
         cells: 0,
         contractible: false,
         split: false,
+        absorbed: 0,
         hole: None,
         portals: Vec::new(),
     });

@@ -134,6 +134,8 @@ pub(crate) struct RawRegion {
     pub(crate) split: bool,
     /// Whether it is contractible (χ = 1).
     pub(crate) contractible: bool,
+    /// How many of its cells came from absorbed sampling fragments (3D).
+    pub(crate) absorbed: usize,
 }
 
 /// Interned adjacency sets.
@@ -196,6 +198,7 @@ pub(crate) fn flood_regions(mesh: &impl Cells, set_of: &[u32]) -> Vec<RawRegion>
                 cells,
                 split: false,
                 contractible: true,
+                absorbed: 0,
             });
         } else {
             out.extend(split_until_contractible(
@@ -322,6 +325,7 @@ fn split_until_contractible(
                 contractible: chi == 1,
                 cells: part,
                 split: true,
+                absorbed: 0,
             });
             continue;
         }
@@ -473,8 +477,10 @@ fn longest_axis(dim: usize, points: &[[f64; 3]]) -> usize {
 /// face with a larger component of the same set `S` (ties: the later one): one sheet of the
 /// medial structure, cut apart where it is narrower than the samples (near its tips and
 /// narrow necks), so whether the piece is separate depends on the sampling. Its cells join
-/// the region it shares most faces with among those whose set contains `S`, when the union
-/// stays contractible; if none does, it stays a region. `sets` are the interned sets.
+/// the face neighbours of the set `T ⊇ S` it shares most faces with, as if their set were `T`:
+/// all unsplit regions of `T` it touches merge with it into one (a split one only if it is the
+/// only one), when the union stays contractible; otherwise the next such set is tried, and if
+/// none will do, it stays a region. `sets` are the interned sets.
 pub(crate) fn absorb_fragments(
     mesh: &impl Cells,
     raw: Vec<RawRegion>,
@@ -536,6 +542,9 @@ pub(crate) fn absorb_fragments(
     fragments.sort_by_key(|&i| (raw[i].cells.len(), i));
     let mut gone = vec![false; raw.len()];
     for f in fragments {
+        if gone[f] {
+            continue;
+        }
         let mut shared: BTreeMap<u32, usize> = BTreeMap::new();
         for &c in &raw[f].cells {
             for &nb in mesh.adjacent(c) {
@@ -545,32 +554,66 @@ pub(crate) fn absorb_fragments(
             }
         }
         let own = &sets[raw[f].set as usize];
-        let holds = |t: u32| {
-            let theirs = &sets[raw[t as usize].set as usize];
-            own.iter().all(|o| theirs.binary_search(o).is_ok())
-        };
-        let mut candidates: Vec<(usize, u32)> = shared
+        // Face neighbours whose set holds the fragment's, by set: (faces shared, regions).
+        let mut by_target_set: BTreeMap<u32, (usize, Vec<u32>)> = BTreeMap::new();
+        for (l, n) in shared {
+            let theirs = &sets[raw[l as usize].set as usize];
+            if own.iter().all(|o| theirs.binary_search(o).is_ok()) {
+                let e = by_target_set.entry(raw[l as usize].set).or_default();
+                e.0 += n;
+                e.1.push(l);
+            }
+        }
+        let mut candidates: Vec<(usize, u32, Vec<u32>)> = by_target_set
             .into_iter()
-            .filter(|&(l, _)| holds(l))
-            .map(|(l, n)| (n, l))
+            .map(|(set, (n, regions))| (n, set, regions))
             .collect();
         candidates.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
-        let cells = raw[f].cells.clone();
-        for (_, target) in candidates {
-            let t = target as usize;
-            for &c in &cells {
+        for (_, _, regions) in candidates {
+            // The fragment's cells take the set's regions' set, so (as Algorithm 1 would
+            // flood them) every unsplit region of that set it touches joins too; a split one
+            // only if it is the only one there.
+            let unsplit: Vec<u32> = regions
+                .iter()
+                .copied()
+                .filter(|&l| !raw[l as usize].split)
+                .collect();
+            let members = if unsplit.is_empty() {
+                regions[..1].to_vec()
+            } else {
+                unsplit
+            };
+            let target = members[0];
+            let mut union = raw[f].cells.clone();
+            for &m in &members {
+                union.extend_from_slice(&raw[m as usize].cells);
+            }
+            union.sort_unstable();
+            for &c in &union {
                 label[c as usize] = target;
             }
-            let mut merged = raw[t].cells.clone();
-            merged.extend_from_slice(&cells);
-            merged.sort_unstable();
-            if euler_of(mesh, &label, target, &merged) == 1 {
-                raw[t].cells = merged;
+            if euler_of(mesh, &label, target, &union) == 1 {
+                let mut absorbed = raw[f].cells.len() + raw[f].absorbed;
+                for &m in &members[1..] {
+                    let m = m as usize;
+                    absorbed += raw[m].absorbed;
+                    raw[m].cells.clear();
+                    gone[m] = true;
+                }
+                let t = target as usize;
+                raw[t].cells = union;
+                raw[t].absorbed += absorbed;
+                raw[f].cells.clear();
                 gone[f] = true;
                 break;
             }
-            for &c in &cells {
+            for &c in &raw[f].cells {
                 label[c as usize] = f as u32;
+            }
+            for &m in &members {
+                for &c in &raw[m as usize].cells {
+                    label[c as usize] = m;
+                }
             }
         }
     }

@@ -9,13 +9,11 @@
 //! are separated by the four-obstacle region is decided by the sampling at every resolution
 //! (docs/jointcover.md, "Stability").
 //!
-//! Not invariant yet (measured, see docs/jointcover.md, "Stability"): the bundled
-//! `two-pillars-3d` at any of `h`, `h / 2`, `h / 4`. Its numbers put five obstacles nearly on
-//! one ball: about `(2, 6, 2)` `wall-x-min`, `wall-y-max`, the floor and the ceiling are at 2
-//! and the tall pillar's edge at 2.0125; two more such spots have margins of about 0.006 and
-//! 0.014 (measured at cell circumcentres). Their medial features are far below any usable `h`.
-//! The same pillars in a room of height 4.37 are invariant in labels and `G_A` from `h` to
-//! `h / 2` to `h / 4` (tested below).
+//! The bundled `two-pillars-3d` is a room of height 4.37. In the earlier room of height 4 five
+//! obstacles were nearly on one ball: about `(2, 6, 2)` `wall-x-min`, `wall-y-max`, the floor
+//! and the ceiling at 2 and the tall pillar's edge at 2.0125, with medial features 0.014–0.028
+//! long, far below any usable `h`, and three labels flipped with `h` (docs/jointcover.md,
+//! "Stability").
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -115,17 +113,14 @@ fn box_room_3d_is_invariant_from_h_over_2_to_h_over_4() {
     assert!(a == b, "h/2 against h/4: {}", describe(&a, &b));
 }
 
-/// The bundled two pillars with platforms, in a room of height 4.37 instead of 4 (the tall
-/// pillar still reaching the ceiling): labels and `G_A` are invariant from the default `h` to
-/// `h / 2` and from `h / 2` to `h / 4`. Without absorbing sampling fragments two one-cell
-/// regions differ at `h`; without merging split pieces back, the `{pillar-short, platform-b}`
-/// ring is cut into three pieces at `h / 4` and two above.
+/// The bundled two pillars with platforms (the paper's Figure 1, the tall pillar reaching the
+/// ceiling): labels and `G_A` are invariant from the default `h` to `h / 2` and from `h / 2` to
+/// `h / 4`. Without absorbing sampling fragments two one-cell regions differ at `h`; without
+/// merging split pieces back, the `{pillar-short, platform-b}` ring is cut into three pieces at
+/// `h / 4` and two above.
 #[test]
-fn two_pillars_in_a_taller_room_labels_and_g_a_survive_halving_h() {
-    let text = include_str!("../scenes/two-pillars-3d.scene.json")
-        .replace(r#""max": [10, 8, 4]"#, r#""max": [10, 8, 4.37]"#)
-        .replace(r#""max": [3.8, 4.2, 4]"#, r#""max": [3.8, 4.2, 4.37]"#);
-    let scene = finer_jointcover::scene::Scene::from_json_str(&text, None).unwrap();
+fn two_pillars_3d_labels_and_g_a_survive_halving_h() {
+    let scene = bundled::load("two-pillars-3d").unwrap().unwrap();
     let (tall, ceiling) = (
         scene.id_of("pillar-tall").unwrap(),
         scene.id_of("wall-z-max").unwrap(),

@@ -256,12 +256,12 @@ mod tests {
     }
 
     /// two-pillars-3d: between the tall pillar's `+y` side and `wall-y-max` (3.8 apart) the
-    /// floor's and the ceiling's shadows leave a band `4 − 3.8` wide, over the pillar only
+    /// floor's and the ceiling's shadows leave a band `4.37 − 3.8` wide, over the pillar only
     /// (the closest points of the two shadows are taken over both faces).
     #[test]
     fn two_pillars_band_between_floor_and_ceiling() {
         let scene = crate::bundled::load("two-pillars-3d").unwrap().unwrap();
         let w = scene.feature_sizes().min_sheet.unwrap();
-        assert!((w - 0.2).abs() < 1e-9, "{w}");
+        assert!((w - 0.57).abs() < 1e-9, "{w}");
     }
 }
