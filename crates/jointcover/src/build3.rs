@@ -21,7 +21,7 @@ use crate::sample3::{estimated_samples, owners_of, sample};
 use crate::scene::{Containment, ObstacleId, Scene, Spatial};
 
 /// Most refinement rounds.
-pub(crate) const MAX_ROUNDS: usize = 24;
+pub(crate) const MAX_ROUNDS: usize = 64;
 
 /// Decomposes a 3D scene at resolution `h`.
 pub(crate) fn decompose_spatial(
@@ -73,6 +73,12 @@ pub(crate) fn refine_spatial(
     let mut mesh = DelaunayMesh3::new(&samples.points)?;
     clock.lap("triangulation");
     let refinement = conform(spatial, &features, &mut mesh, &mut owners, keep)?;
+    if !refinement.finished {
+        return Err(CoverError::RefinementIncomplete {
+            rounds: refinement.rounds,
+            resolution: h,
+        });
+    }
     clock.lap("conforming refinement");
     let cover = finish_spatial(
         scene,
@@ -214,18 +220,56 @@ fn nonconforming(
             None => {
                 for &o in &candidates {
                     if spatial.containment(o, &probe) == Containment::Inside && away(o, &probe) {
-                        return refinement_point(spatial, features, o, &probe).map(|p| (p, o));
+                        return progressing_point(spatial, features, o, pts, &c, &probe);
                     }
                 }
             }
             Some(a) => {
                 if spatial.containment(a, &probe) == Containment::Outside && away(a, &probe) {
-                    return refinement_point(spatial, features, a, &probe).map(|p| (p, a));
+                    return progressing_point(spatial, features, a, pts, &c, &probe);
                 }
             }
         }
     }
     None
+}
+
+/// The point [`refinement_point`] picks for a tetrahedron `pts` whose centroid `c` and `probe`
+/// lie on opposite sides of obstacle `o`'s surface, if it is well inside the tetrahedron's
+/// circumscribed ball; otherwise the point where the segment from `c` to `probe` crosses the
+/// surface, which lies inside the tetrahedron. Either way inserting it removes the tetrahedron
+/// (a point outside the ball would not: refinement then stopped with the tetrahedron still
+/// straddling the surface, two stacked boxes sharing an edge at `h = 0.6`).
+fn progressing_point(
+    spatial: &Spatial,
+    features: &[Vec<[[f64; 3]; 2]>],
+    o: ObstacleId,
+    pts: &[[f64; 3]; 4],
+    c: &[f64; 3],
+    probe: &[f64; 3],
+) -> Option<([f64; 3], ObstacleId)> {
+    let p = refinement_point(spatial, features, o, probe)?;
+    let ball = Ball::around(pts);
+    if ball.radius.is_finite() && dist(&p, &ball.center) < (1.0 - 1e-6) * ball.radius {
+        return Some((p, o));
+    }
+    // Bisection on the segment, then onto the surface (a rounding error away at most).
+    let inside_at = |x: &[f64; 3]| spatial.containment(o, x) == Containment::Inside;
+    let c_inside = inside_at(c);
+    let (mut a, mut b) = (*c, *probe);
+    for _ in 0..64 {
+        let m = mid(&a, &b);
+        if m == a || m == b {
+            break;
+        }
+        if inside_at(&m) == c_inside {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    let crossing = spatial.closest_boundary_point(o, &mid(&a, &b))?;
+    Some((crossing, o))
 }
 
 /// Where to add a sample so that the tetrahedra near `probe` conform to obstacle `o`: the
@@ -369,6 +413,8 @@ pub(crate) struct Refinement {
     pub(crate) round_of: Vec<(u32, Option<ObstacleId>)>,
     /// The fixes of each round (kept only when asked for).
     pub(crate) fixes: Vec<Vec<Fix>>,
+    /// Whether it ended with every tetrahedron conforming (not by running out of rounds).
+    pub(crate) finished: bool,
 }
 
 /// Points by x, then y, then z, as a total order (`-0.0` before `0.0`, unlike
@@ -449,6 +495,7 @@ fn conform(
             }
         }
         if created.is_empty() {
+            out.finished = true;
             break;
         }
         out.rounds = round + 1;
@@ -459,5 +506,8 @@ fn conform(
             .filter_map(|t| mesh.tetrahedron(t))
             .collect();
     }
+    // Out of rounds: finished only if the last round's tetrahedra ask for nothing.
+    out.finished =
+        out.finished || fixes_of(spatial, features, mesh.points(), owners, &to_check).is_empty();
     Ok(out)
 }

@@ -113,6 +113,9 @@ pub struct IncrementalCover3 {
     points: HashMap<[u64; 3], PointInfo>,
     cover: JointCover,
     last: UpdateStats3,
+    /// Set when an update failed part way: the kept state no longer matches `cover`, so the
+    /// next update rebuilds.
+    stale: bool,
 }
 
 /// An axis-aligned box, grown point by point.
@@ -213,6 +216,7 @@ impl IncrementalCover3 {
             points,
             cover: built.cover,
             last: UpdateStats3::default(),
+            stale: false,
         })
     }
 
@@ -242,7 +246,8 @@ impl IncrementalCover3 {
     ///
     /// # Errors
     /// `edited` is 2D or a different room (the cover is then unchanged), or the cover cannot
-    /// be built.
+    /// be built (for instance [`CoverError::RefinementIncomplete`]); the cover then stays as it
+    /// was, and the next update rebuilds from its scene.
     pub fn update(&mut self, edited: &Scene) -> Result<(), UpdateError> {
         let Geometry::Spatial(new_spatial) = &edited.geometry else {
             return Err(UpdateError::NotSpatial);
@@ -252,18 +257,39 @@ impl IncrementalCover3 {
         };
         same_room(old_spatial, new_spatial, &self.scene, edited)?;
         self.cover.forget_walks();
+        if self.stale {
+            return self.rebuild(edited);
+        }
         match self.update_locally(edited, new_spatial) {
             Ok(()) => Ok(()),
-            Err(UpdateError::Cover(CoverError::Triangulation(_))) => {
-                // A local step the tetrahedralization refused: rebuild (same result).
-                let options = DecomposeOptions {
-                    resolution: Some(self.h),
-                };
-                *self = IncrementalCover3::new(edited, &options)?;
+            // A local step the tetrahedralization refused, or a replay that ran out of rounds
+            // (a rebuild then fails the same way): rebuild, for the rebuild's answer.
+            Err(UpdateError::Cover(
+                CoverError::Triangulation(_) | CoverError::RefinementIncomplete { .. },
+            )) => self.rebuild(edited),
+            Err(e) => {
+                self.stale = true;
+                Err(e)
+            }
+        }
+    }
+
+    /// Replaces everything by a rebuild of `edited`; on failure the cover stays as it was and
+    /// the next update rebuilds too.
+    fn rebuild(&mut self, edited: &Scene) -> Result<(), UpdateError> {
+        let options = DecomposeOptions {
+            resolution: Some(self.h),
+        };
+        match IncrementalCover3::new(edited, &options) {
+            Ok(fresh) => {
+                *self = fresh;
                 self.last.rebuilt = true;
                 Ok(())
             }
-            Err(e) => Err(e),
+            Err(e) => {
+                self.stale = true;
+                Err(e)
+            }
         }
     }
 
@@ -393,6 +419,7 @@ impl IncrementalCover3 {
         let mut new_fixes: Vec<Vec<Fix>> = Vec::new();
         let mut rounds = 0;
         let mut local = Local::new(&self.points, new_spatial, 4.0 * h);
+        let mut finished = false;
         for round in 0..MAX_ROUNDS {
             for info in next.values().flatten() {
                 zone.add(&info.p);
@@ -462,9 +489,18 @@ impl IncrementalCover3 {
             }
             new_fixes.push(kept);
             if added.is_empty() {
+                finished = true;
                 break;
             }
             rounds = round + 1;
+        }
+        if !finished {
+            // Whether the last round's tetrahedra ask for more is what a rebuild decides.
+            return Err(CoverError::RefinementIncomplete {
+                rounds,
+                resolution: h,
+            }
+            .into());
         }
         // Old refinement points of rounds the new refinement did not reach.
         let mut late: Vec<[u64; 3]> = self

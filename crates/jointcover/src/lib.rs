@@ -76,6 +76,17 @@ pub enum CoverError {
         /// Estimated number of samples.
         points: usize,
     },
+    /// 3D conforming refinement was still adding points after its last round: the scene has a
+    /// feature (a gap, a step between two faces) far smaller than the resolution.
+    #[error(
+        "conforming refinement did not finish in {rounds} rounds at resolution {resolution}: the scene has features much smaller than that; use a smaller --resolution"
+    )]
+    RefinementIncomplete {
+        /// Rounds run.
+        rounds: usize,
+        /// The resolution used.
+        resolution: f64,
+    },
     /// The triangulation failed.
     #[error("triangulation failed: {0}")]
     Triangulation(#[from] finer_triangulate::Error),

@@ -8,7 +8,7 @@
 mod cover_support;
 
 use cover_support::*;
-use finer_jointcover::{DecomposeOptions, decompose};
+use finer_jointcover::{CoverError, DecomposeOptions, decompose};
 use proptest::prelude::*;
 
 struct Lcg(u64);
@@ -46,7 +46,11 @@ proptest! {
     ) {
         let scene = s.scene();
         let options = DecomposeOptions { resolution: Some(h) };
-        let c = decompose(&scene, &options).unwrap();
+        let c = decompose(&scene, &options);
+        // Two faces a hair apart (a step far below `h`) can need more refinement rounds than
+        // there are: that is an error, never a cover that straddles a face.
+        prop_assume!(!matches!(c, Err(CoverError::RefinementIncomplete { .. })));
+        let c = c.unwrap();
         check_structure(&c, 1e-6);
         check_geometry3(&s, &scene, &c);
         let mut rng = Lcg(seed);
@@ -96,4 +100,69 @@ fn touching_boxes_with_crossing_edges_conform() {
         check_structure(&c, 1e-6);
         check_geometry3(&s, &scene, &c);
     }
+}
+
+/// Two stacked boxes whose `y = 2` faces share an edge (the upper box's bottom edge lies along
+/// the lower one's top edge, a case the random scenes with touching boxes found): at `h = 0.6`
+/// a tetrahedron across the upper box's `x = 3.48` face asked for a point on the shared edge
+/// outside its circumscribed ball, so inserting it left the tetrahedron in place and
+/// refinement stopped with it straddling the face (region measures 1.6e-4 over the free
+/// volume). Such a tetrahedron now gets the point where its centroid's segment to the probe
+/// crosses the face.
+#[test]
+fn stacked_boxes_sharing_an_edge_conform() {
+    let s = Scene3 {
+        size: [4.0, 4.0, 3.0],
+        walls: "split",
+        boxes: vec![
+            ([2.2787, 2.0, 0.0], [4.0, 3.67, 1.5]),
+            ([2.0, 2.0, 1.5], [3.48, 3.686, 3.0]),
+        ],
+    };
+    let scene = s.scene();
+    for h in [0.6, 0.3] {
+        let c = decompose(
+            &scene,
+            &DecomposeOptions {
+                resolution: Some(h),
+            },
+        )
+        .unwrap();
+        check_structure(&c, 1e-6);
+        check_geometry3(&s, &scene, &c);
+    }
+}
+
+/// Two stacked boxes whose `y`-min faces are 1e-6 apart: at `h = 0.6` refinement is still
+/// closing in on the step after its last round, which is an error naming the resolution, not
+/// a cover; at the default resolution the scene decomposes and conforms.
+#[test]
+fn a_step_far_below_h_is_an_error_not_a_straddling_cover() {
+    let s = Scene3 {
+        size: [4.0, 4.0, 3.0],
+        walls: "split",
+        boxes: vec![
+            ([0.0, 2.404_854_747_440_141_7, 1.5], [2.0, 3.75, 3.0]),
+            ([0.0, 2.404_855_747_440_141_7, 0.0], [1.75, 4.0, 1.5]),
+        ],
+    };
+    let scene = s.scene();
+    let coarse = decompose(
+        &scene,
+        &DecomposeOptions {
+            resolution: Some(0.6),
+        },
+    );
+    match coarse {
+        Err(e @ CoverError::RefinementIncomplete { .. }) => {
+            assert!(e.to_string().contains("resolution 0.6"), "{e}");
+        }
+        other => panic!(
+            "expected RefinementIncomplete, got {:?}",
+            other.map(|c| c.stats)
+        ),
+    }
+    let c = decompose(&scene, &DecomposeOptions::default()).unwrap();
+    check_structure(&c, 1e-6);
+    check_geometry3(&s, &scene, &c);
 }

@@ -5,9 +5,11 @@
 
 mod cover_support;
 
-use cover_support::{CELL3, config, identical, scene3_with};
+use cover_support::{CELL3, config, identical, report_without_time, scene3_with};
 use finer_jointcover::scene::{ObstacleId, Scene};
-use finer_jointcover::{DecomposeOptions, IncrementalCover3, UpdateError, UpdateStats3, decompose};
+use finer_jointcover::{
+    CoverError, DecomposeOptions, IncrementalCover3, UpdateError, UpdateStats3, decompose,
+};
 use proptest::prelude::*;
 
 /// A room of named boxes (names stay with their boxes across edits).
@@ -108,12 +110,30 @@ fn options() -> DecomposeOptions {
 
 /// Updates `inc` to `scene` and checks the result against a rebuild at `options`: the same
 /// cover and refinement rounds, reached without falling back to a rebuild. Returns what the
-/// update did.
+/// update did, or `None` when the rebuild fails because refinement runs out of rounds (two
+/// faces a hair apart) and the update fails the same way.
 fn update_and_compare(
     inc: &mut IncrementalCover3,
     scene: &Scene,
     options: &DecomposeOptions,
-) -> Result<UpdateStats3, TestCaseError> {
+) -> Result<Option<UpdateStats3>, TestCaseError> {
+    let incomplete = |e: &CoverError| matches!(e, CoverError::RefinementIncomplete { .. });
+    if let Err(e) = decompose(scene, options)
+        && incomplete(&e)
+    {
+        let before = report_without_time(inc.cover());
+        let err = inc.update(scene);
+        prop_assert!(
+            matches!(&err, Err(UpdateError::Cover(e)) if incomplete(e)),
+            "a rebuild ran out of rounds, the update gave {err:?}"
+        );
+        prop_assert_eq!(
+            before,
+            report_without_time(inc.cover()),
+            "a failed update changed the cover"
+        );
+        return Ok(None);
+    }
     inc.update(scene)
         .map_err(|e| TestCaseError::fail(e.to_string()))?;
     let stats = inc.last_update().clone();
@@ -124,7 +144,7 @@ fn update_and_compare(
         inc.cover().stats.refinement_rounds,
         fresh.stats.refinement_rounds
     );
-    Ok(stats)
+    Ok(Some(stats))
 }
 
 proptest! {
@@ -150,7 +170,9 @@ proptest! {
             let Some(next) = apply(&room, e, serial) else { continue };
             // Edits the loader refuses (overlap, outside the bounds) are not updates.
             let Ok(scene) = next.scene() else { continue };
-            update_and_compare(&mut inc, &scene, &options())?;
+            if update_and_compare(&mut inc, &scene, &options())?.is_none() {
+                break;
+            }
             room = next;
         }
     }
@@ -180,7 +202,9 @@ fn edits_of_a_room_with_pillars_give_the_rebuilt_cover() {
     for (serial, e) in steps.iter().enumerate() {
         room = apply(&room, e, serial).unwrap();
         let scene = room.scene().unwrap();
-        let stats = update_and_compare(&mut inc, &scene, &options()).unwrap();
+        let stats = update_and_compare(&mut inc, &scene, &options())
+            .unwrap()
+            .expect("the rebuild succeeds");
         if serial == 0 {
             assert_eq!(stats.changed, vec![ObstacleId(3)]);
             assert!(
@@ -262,7 +286,9 @@ fn edits_in_a_large_room_are_replayed_locally() {
     for (serial, e) in steps.iter().enumerate() {
         room = apply(&room, e, serial).unwrap();
         let scene = room.scene().unwrap();
-        let stats = update_and_compare(&mut inc, &scene, &fine).unwrap();
+        let stats = update_and_compare(&mut inc, &scene, &fine)
+            .unwrap()
+            .expect("the rebuild succeeds");
         // A move stays local (summed over attempts, below the room's point count: no attempt
         // took the whole room); a removal leaves a hole whose big empty balls may need it all.
         assert!(
@@ -306,7 +332,9 @@ fn edits_of_prisms_and_meshes_give_the_rebuilt_cover() {
     let mut inc = IncrementalCover3::new(&scene(0.0, true), &opts).unwrap();
     for (dx, with_mesh) in [(0.15, true), (0.15, false), (-0.1, true)] {
         let edited = scene(dx, with_mesh);
-        let stats = update_and_compare(&mut inc, &edited, &opts).unwrap();
+        let stats = update_and_compare(&mut inc, &edited, &opts)
+            .unwrap()
+            .expect("the rebuild succeeds");
         assert!(stats.points_removed + stats.points_inserted > 0);
     }
 }

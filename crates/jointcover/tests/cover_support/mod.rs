@@ -527,14 +527,10 @@ impl Scene3 {
 pub const CELL3: [f64; 3] = [2.0, 2.0, 1.5];
 
 /// Random 3D scenes: up to four boxes in distinct cells of a 2×2×2 grid (box 4 × 4 × 3), each
-/// with margins to its cell's sides that may be 0 (touching a wall; a bottom box with a zero
-/// lower margin stands on the floor). Boxes touching each other (often with crossing edges) are
-/// included only when the environment variable `FINER_TEST_TOUCHING_BOXES` is set: the
-/// refinement then passes hundreds of cases but not every one (at h = 0.6 two stacked boxes
-/// whose faces share an edge stop refining with an obstacle tetrahedron poking out; see
-/// docs/jointcover.md, "Sampling").
+/// with margins to its cell's sides that may be 0 (touching a wall or another box, often with
+/// crossing or shared edges; a bottom box with a zero lower margin stands on the floor).
 pub fn scene3() -> impl Strategy<Value = Scene3> {
-    scene3_with(std::env::var("FINER_TEST_TOUCHING_BOXES").is_ok())
+    scene3_with(true)
 }
 
 /// [`scene3`], with boxes touching each other (not only walls) when `touching`.
