@@ -194,12 +194,14 @@ pub(crate) fn assemble(
     let set_of = cell_sets(&mesh, &mut table);
     clock.lap("adjacency sets");
     let raw = flood_regions(&mesh, &set_of);
+    clock.lap("regions");
     let raw = if mesh.dim == 3 {
-        absorb_fragments(&mesh, raw, &table.sets)
+        let absorbed = absorb_fragments(&mesh, raw, &table.sets);
+        clock.lap("sampling fragments");
+        absorbed
     } else {
         raw
     };
-    clock.lap("regions");
     let (regions, region_of) = order_regions(&mesh, &table, raw);
     clock.lap("labels");
     let (portals, face_portal) = find_portals(&mesh, &region_of);

@@ -157,3 +157,93 @@ fn three_boxes_3d_labels_and_g_a_survive_halving_h() {
         describe(&a, &b)
     );
 }
+
+/// The bundled scene `name` with its box obstacle `index` (0-based, in file order) moved by `d`.
+fn moved(name: &str, index: usize, d: [f64; 3]) -> finer_jointcover::scene::Scene {
+    let text = bundled::SCENES
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, t)| *t)
+        .unwrap();
+    let mut json: serde_json::Value = serde_json::from_str(text).unwrap();
+    for corner in ["min", "max"] {
+        for (k, dk) in d.iter().enumerate() {
+            let x = &mut json["obstacles"][index]["box"][corner][k];
+            *x = serde_json::json!(x.as_f64().unwrap() + dk);
+        }
+    }
+    finer_jointcover::scene::Scene::from_json_str(&json.to_string(), None).unwrap()
+}
+
+/// A tenth of the smallest gap, counting the narrowest medial sheet as a gap: moving the box
+/// 0.19 (a tenth of its 2.1 gap to `wall-y-min`) towards `wall-x-max` closes the 0.14 wide
+/// `{floor, ceiling}` sheet beside it, which is a real change of the free space's structure.
+fn small_step(scene: &finer_jointcover::scene::Scene) -> f64 {
+    let fs = scene.feature_sizes();
+    let gap = fs.min_gap.unwrap();
+    0.09 * fs.min_sheet.map_or(gap, |w| w.min(gap))
+}
+
+/// Moving the box in the room by 0.09 of the smallest gap (sheets counted) along ±x and ±y
+/// (it stands on the floor, so not along z) keeps labels, `G_A` and nested portals, at the
+/// default resolution of the unmoved scene.
+#[test]
+fn box_room_3d_survives_small_moves_of_the_box() {
+    let scene = bundled::load("box-room-3d").unwrap().unwrap();
+    let step = small_step(&scene);
+    let h = default_resolution(&scene);
+    let at = |s: &finer_jointcover::scene::Scene| {
+        stable(
+            &decompose(
+                s,
+                &DecomposeOptions {
+                    resolution: Some(h),
+                },
+            )
+            .unwrap(),
+        )
+        .0
+    };
+    let base = at(&scene);
+    for d in [
+        [step, 0.0, 0.0],
+        [-step, 0.0, 0.0],
+        [0.0, step, 0.0],
+        [0.0, -step, 0.0],
+    ] {
+        let b = at(&moved("box-room-3d", 0, d));
+        assert!(base == b, "moved by {d:?}: {}", describe(&base, &b));
+    }
+}
+
+/// Moving each of the three boxes by 0.09 of the smallest gap along +x and +y keeps labels and
+/// `G_A` (nested portals around `{box-a, floor}` can change, as under halving `h`).
+#[test]
+fn three_boxes_3d_labels_and_g_a_survive_small_moves() {
+    let scene = bundled::load("three-boxes-3d").unwrap().unwrap();
+    let step = small_step(&scene);
+    let h = default_resolution(&scene);
+    let at = |s: &finer_jointcover::scene::Scene| {
+        stable(
+            &decompose(
+                s,
+                &DecomposeOptions {
+                    resolution: Some(h),
+                },
+            )
+            .unwrap(),
+        )
+        .0
+    };
+    let base = at(&scene);
+    for index in 0..3 {
+        for d in [[step, 0.0, 0.0], [0.0, step, 0.0]] {
+            let b = at(&moved("three-boxes-3d", index, d));
+            assert!(
+                base.0 == b.0 && base.1 == b.1,
+                "box {index} moved by {d:?}: {}",
+                describe(&base, &b)
+            );
+        }
+    }
+}
