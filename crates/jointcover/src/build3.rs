@@ -248,9 +248,11 @@ fn progressing_point(
     c: &[f64; 3],
     probe: &[f64; 3],
 ) -> Option<([f64; 3], ObstacleId)> {
-    let p = refinement_point(spatial, features, o, probe)?;
     let ball = Ball::around(pts);
-    if ball.radius.is_finite() && dist(&p, &ball.center) < (1.0 - 1e-6) * ball.radius {
+    if let Some(p) = refinement_point(spatial, features, o, probe)
+        && ball.radius.is_finite()
+        && dist(&p, &ball.center) < (1.0 - 1e-6) * ball.radius
+    {
         return Some((p, o));
     }
     // Bisection on the segment, then onto the surface (a rounding error away at most).
@@ -479,9 +481,11 @@ fn conform(
         ..Refinement::default()
     };
     let mut to_check: Vec<[u32; 4]> = mesh.tetrahedra().map(|(_, v)| v).collect();
+    let mut stopped = false;
     for round in 0..MAX_ROUNDS {
         let fixes = fixes_of(spatial, features, mesh.points(), owners, &to_check);
         let points = round_points(&fixes);
+        let asked = !fixes.is_empty();
         if keep {
             out.fixes.push(fixes);
         }
@@ -495,7 +499,10 @@ fn conform(
             }
         }
         if created.is_empty() {
-            out.finished = true;
+            // Fixes whose points are all vertices already would leave their tetrahedra in
+            // place: a stall, not the end (progressing_point makes it not happen).
+            out.finished = !asked;
+            stopped = true;
             break;
         }
         out.rounds = round + 1;
@@ -506,8 +513,9 @@ fn conform(
             .filter_map(|t| mesh.tetrahedron(t))
             .collect();
     }
-    // Out of rounds: finished only if the last round's tetrahedra ask for nothing.
-    out.finished =
-        out.finished || fixes_of(spatial, features, mesh.points(), owners, &to_check).is_empty();
+    if !stopped {
+        // Out of rounds: finished only if the last round's tetrahedra ask for nothing.
+        out.finished = fixes_of(spatial, features, mesh.points(), owners, &to_check).is_empty();
+    }
     Ok(out)
 }

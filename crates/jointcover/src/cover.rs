@@ -19,7 +19,8 @@ pub struct RegionId(pub u32);
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct PortalId(pub u32);
 
-/// A free region: a connected, contractible set of free cells with one adjacency set.
+/// A free region: a face-connected set of free cells with one adjacency set (in 3D, plus any
+/// absorbed sampling fragments, whose cells have smaller sets), with Euler characteristic 1.
 #[derive(Debug, Clone)]
 pub struct Region {
     /// Its index.

@@ -247,7 +247,8 @@ impl IncrementalCover3 {
     /// # Errors
     /// `edited` is 2D or a different room (the cover is then unchanged), or the cover cannot
     /// be built (for instance [`CoverError::RefinementIncomplete`]); the cover then stays as it
-    /// was, and the next update rebuilds from its scene.
+    /// was (only its walk index is dropped, and [`last_update`](Self::last_update) still
+    /// describes the last update that succeeded), and the next update rebuilds.
     pub fn update(&mut self, edited: &Scene) -> Result<(), UpdateError> {
         let Geometry::Spatial(new_spatial) = &edited.geometry else {
             return Err(UpdateError::NotSpatial);
@@ -420,7 +421,9 @@ impl IncrementalCover3 {
         let mut rounds = 0;
         let mut local = Local::new(&self.points, new_spatial, 4.0 * h);
         let mut finished = false;
-        for round in 0..MAX_ROUNDS {
+        // (Round MAX_ROUNDS only asks: a rebuild that ran out of rounds is finished if its
+        // last round's tetrahedra ask for nothing new.)
+        for round in 0..=MAX_ROUNDS {
             for info in next.values().flatten() {
                 zone.add(&info.p);
             }
@@ -487,6 +490,10 @@ impl IncrementalCover3 {
                     next.insert(k, None);
                 }
             }
+            if round == MAX_ROUNDS {
+                finished = added.is_empty();
+                break;
+            }
             new_fixes.push(kept);
             if added.is_empty() {
                 finished = true;
@@ -495,7 +502,10 @@ impl IncrementalCover3 {
             rounds = round + 1;
         }
         if !finished {
-            // Whether the last round's tetrahedra ask for more is what a rebuild decides.
+            // The rebuild runs out of rounds too: the update rebuilds for its error. (A stall,
+            // fixes asking only for existing points, which the rebuild also reports, cannot be
+            // seen here; build3::progressing_point's points lie strictly inside their
+            // tetrahedra's balls, so they are never existing points.)
             return Err(CoverError::RefinementIncomplete {
                 rounds,
                 resolution: h,

@@ -472,17 +472,23 @@ fn longest_axis(dim: usize, points: &[[f64; 3]]) -> usize {
         .unwrap_or(0)
 }
 
+/// Regions beside a fragment, with the faces each shares with it: `(faces, region)`.
+type FacesShared = Vec<(usize, u32)>;
+
 /// 3D: absorbs *sampling fragments* into a neighbouring region. A fragment is a component of
 /// free cells with set `S`, not cut by the contractibility split, that shares a vertex but no
-/// face with a larger component of the same set `S` (ties: the later one): one sheet of the
-/// medial structure, cut apart where it is narrower than the samples (near its tips and
-/// narrow necks), so whether the piece is separate depends on the sampling. Its cells join
-/// the face neighbours of the set `T ⊇ S` it shares most faces with, as if their set were `T`:
-/// all unsplit regions of `T` it touches merge with it into one (a split one only if it is the
-/// only one), when the union stays contractible; otherwise the next such set is tried, and if
-/// none will do, it stays a region. `sets` are the interned sets.
+/// face with a larger component of the same set `S` (ties: the later one), where the shared
+/// vertex is not on a contact of two of `S`'s obstacles: one sheet of the medial structure,
+/// cut apart where it is narrower than the samples (near its tips and narrow necks), so
+/// whether the piece is separate depends on the sampling. (Two components meeting only on
+/// such a contact, like the two wedges of a pair of boxes along their shared edge, lie on
+/// either side of it and are two regions.) Its cells join the face neighbours of the set
+/// `T ⊇ S` it shares most faces with, as if their set were `T`: all unsplit regions of `T` it
+/// touches merge with it into one (if all are split, the one it shares most faces with), when
+/// the union has `χ = 1`; otherwise the next such set is tried, and if none will do, it stays
+/// a region. `sets` are the interned sets.
 pub(crate) fn absorb_fragments(
-    mesh: &impl Cells,
+    mesh: &CellMesh,
     raw: Vec<RawRegion>,
     sets: &[Vec<ObstacleId>],
 ) -> Vec<RawRegion> {
@@ -493,16 +499,26 @@ pub(crate) fn absorb_fragments(
             label[c as usize] = i as u32;
         }
     }
-    // Regions by set, and the sorted vertices of the regions whose set has more than one.
+    // Regions by set, and the sorted vertices of the regions whose set has more than one
+    // (leaving out vertices on a contact of two of the set's obstacles).
     let mut by_set: BTreeMap<u32, Vec<usize>> = BTreeMap::new();
     for (i, r) in raw.iter().enumerate() {
         by_set.entry(r.set).or_default().push(i);
     }
     let vertices = |r: &RawRegion| {
+        let set = &sets[r.set as usize];
+        let on_contact = |v: u32| {
+            mesh.owners(v)
+                .iter()
+                .filter(|o| set.binary_search(o).is_ok())
+                .count()
+                >= 2
+        };
         let mut v: Vec<u32> = r
             .cells
             .iter()
             .flat_map(|&c| mesh.corners(c).iter().copied())
+            .filter(|&v| !on_contact(v))
             .collect();
         v.sort_unstable();
         v.dedup();
@@ -554,32 +570,37 @@ pub(crate) fn absorb_fragments(
             }
         }
         let own = &sets[raw[f].set as usize];
-        // Face neighbours whose set holds the fragment's, by set: (faces shared, regions).
-        let mut by_target_set: BTreeMap<u32, (usize, Vec<u32>)> = BTreeMap::new();
+        // Face neighbours whose set holds the fragment's, by set: (faces shared, regions with
+        // the faces each shares).
+        let mut by_target_set: BTreeMap<u32, (usize, FacesShared)> = BTreeMap::new();
         for (l, n) in shared {
             let theirs = &sets[raw[l as usize].set as usize];
             if own.iter().all(|o| theirs.binary_search(o).is_ok()) {
                 let e = by_target_set.entry(raw[l as usize].set).or_default();
                 e.0 += n;
-                e.1.push(l);
+                e.1.push((n, l));
             }
         }
-        let mut candidates: Vec<(usize, u32, Vec<u32>)> = by_target_set
+        let mut candidates: Vec<(usize, u32, FacesShared)> = by_target_set
             .into_iter()
             .map(|(set, (n, regions))| (n, set, regions))
             .collect();
         candidates.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
         for (_, _, regions) in candidates {
             // The fragment's cells take the set's regions' set, so (as Algorithm 1 would
-            // flood them) every unsplit region of that set it touches joins too; a split one
-            // only if it is the only one there.
+            // flood them) every unsplit region of that set it touches joins too; if all are
+            // split, the one it shares most faces with (ties: the lower label).
             let unsplit: Vec<u32> = regions
                 .iter()
-                .copied()
+                .map(|&(_, l)| l)
                 .filter(|&l| !raw[l as usize].split)
                 .collect();
             let members = if unsplit.is_empty() {
-                regions[..1].to_vec()
+                let best = regions
+                    .iter()
+                    .max_by(|a, b| a.0.cmp(&b.0).then(b.1.cmp(&a.1)))
+                    .map_or(NONE, |&(_, l)| l);
+                vec![best]
             } else {
                 unsplit
             };
@@ -593,7 +614,9 @@ pub(crate) fn absorb_fragments(
                 label[c as usize] = target;
             }
             if euler_of(mesh, &label, target, &union) == 1 {
-                let mut absorbed = raw[f].cells.len() + raw[f].absorbed;
+                // Every cell of the fragment (its own and any it absorbed) has a smaller set
+                // than the target's.
+                let mut absorbed = raw[f].cells.len();
                 for &m in &members[1..] {
                     let m = m as usize;
                     absorbed += raw[m].absorbed;
@@ -603,6 +626,7 @@ pub(crate) fn absorb_fragments(
                 let t = target as usize;
                 raw[t].cells = union;
                 raw[t].absorbed += absorbed;
+                raw[t].contractible = true;
                 raw[f].cells.clear();
                 gone[f] = true;
                 break;

@@ -71,6 +71,21 @@ proptest! {
     }
 }
 
+/// Decomposes `s` at `h` and checks the structure and geometry oracles on the cover.
+fn checked_cover(s: &Scene3, h: f64) -> finer_jointcover::JointCover {
+    let scene = s.scene();
+    let c = decompose(
+        &scene,
+        &DecomposeOptions {
+            resolution: Some(h),
+        },
+    )
+    .unwrap();
+    check_structure(&c, 1e-6);
+    check_geometry3(s, &scene, &c);
+    c
+}
+
 /// Two boxes resting against each other with crossing edges (a case the random scenes with
 /// touching boxes found): the crossing is sampled, so refinement finishes with no tetrahedron
 /// straddling a face.
@@ -84,21 +99,12 @@ fn touching_boxes_with_crossing_edges_conform() {
             ([0.0, 0.0, 0.0], [2.0, 1.6117953598972208, 1.5]),
         ],
     };
-    let scene = s.scene();
     for h in [0.45, 0.3] {
-        let c = decompose(
-            &scene,
-            &DecomposeOptions {
-                resolution: Some(h),
-            },
-        )
-        .unwrap();
+        let c = checked_cover(&s, h);
         assert!(
             c.stats.refinement_rounds < 24,
-            "h = {h}: refinement hit its round limit"
+            "h = {h}: refinement needed the old round limit"
         );
-        check_structure(&c, 1e-6);
-        check_geometry3(&s, &scene, &c);
     }
 }
 
@@ -119,17 +125,8 @@ fn stacked_boxes_sharing_an_edge_conform() {
             ([2.0, 2.0, 1.5], [3.48, 3.686, 3.0]),
         ],
     };
-    let scene = s.scene();
     for h in [0.6, 0.3] {
-        let c = decompose(
-            &scene,
-            &DecomposeOptions {
-                resolution: Some(h),
-            },
-        )
-        .unwrap();
-        check_structure(&c, 1e-6);
-        check_geometry3(&s, &scene, &c);
+        checked_cover(&s, h);
     }
 }
 
@@ -165,4 +162,46 @@ fn a_step_far_below_h_is_an_error_not_a_straddling_cover() {
     let c = decompose(&scene, &DecomposeOptions::default()).unwrap();
     check_structure(&c, 1e-6);
     check_geometry3(&s, &scene, &c);
+}
+
+/// Two stacked boxes whose sides are 3.3e-4 apart (the random scenes' case): at `h = 0.6`
+/// refinement needs 31 rounds, more than the earlier limit of 24, and then conforms.
+#[test]
+fn a_step_of_3e_4_conforms_after_31_rounds() {
+    let s = Scene3 {
+        size: [4.0, 4.0, 3.0],
+        walls: "split",
+        boxes: vec![
+            ([0.0, 2.404_527_281_086_384_2, 1.5], [2.0, 3.75, 3.0]),
+            ([0.0, 2.404_855_747_440_141_7, 0.0], [1.75, 4.0, 1.5]),
+        ],
+    };
+    assert_eq!(checked_cover(&s, 0.6).stats.refinement_rounds, 31);
+}
+
+/// Two floor-to-ceiling boxes sharing a vertical edge: the `{A, B}` wedges on either side of
+/// the edge meet only on it (a contact of A and B), so they are two regions at `h`, `h / 2`
+/// and `h / 4`, not a sampling fragment absorbed into a neighbour.
+#[test]
+fn wedges_on_either_side_of_a_shared_edge_stay_two_regions() {
+    let s = Scene3 {
+        size: [4.0, 4.0, 3.0],
+        walls: "split",
+        boxes: vec![
+            ([1.0, 0.8, 0.0], [2.0, 2.0, 3.0]),
+            ([2.0, 2.0, 0.0], [3.3, 3.1, 3.0]),
+        ],
+    };
+    let scene = s.scene();
+    let h = finer_jointcover::default_resolution(&scene);
+    for divide in [1.0, 2.0, 4.0] {
+        let c = checked_cover(&s, h / divide);
+        let pair: Vec<_> = c
+            .regions
+            .iter()
+            .filter(|r| r.obstacles().iter().map(|o| o.0).collect::<Vec<_>>() == [1, 2])
+            .collect();
+        assert_eq!(pair.len(), 2, "h / {divide}: {{A, B}} regions");
+        assert!(pair.iter().all(|r| r.absorbed == 0));
+    }
 }

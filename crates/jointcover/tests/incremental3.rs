@@ -338,3 +338,43 @@ fn edits_of_prisms_and_meshes_give_the_rebuilt_cover() {
         assert!(stats.points_removed + stats.points_inserted > 0);
     }
 }
+
+/// An update to a scene a rebuild cannot refine (a step of 1e-6 between two stacked boxes'
+/// sides at `h = 0.6`) fails like the rebuild and leaves the cover as it was; the next update
+/// rebuilds and equals a rebuild. Slow (51 s in release: the failing update replays 64
+/// rounds, then rebuilds them), so not in the default run:
+/// `cargo test --release -p finer-jointcover --test incremental3 -- --ignored`.
+#[test]
+#[ignore = "51 s in release; run with --ignored"]
+fn a_failed_update_keeps_the_cover_and_the_next_one_rebuilds() {
+    let room = |upper_y: f64| Room {
+        size: [4.0, 4.0, 3.0],
+        walls: "split",
+        boxes: vec![
+            ("upper".into(), [0.0, upper_y, 1.5], [2.0, 3.75, 3.0]),
+            (
+                "lower".into(),
+                [0.0, 2.404_855_747_440_141_7, 0.0],
+                [1.75, 4.0, 1.5],
+            ),
+        ],
+    };
+    let opts = DecomposeOptions {
+        resolution: Some(0.6),
+    };
+    let mut inc = IncrementalCover3::new(&room(2.2).scene().unwrap(), &opts).unwrap();
+    let before = report_without_time(inc.cover());
+    let failing = room(2.404_854_747_440_141_7).scene().unwrap();
+    match inc.update(&failing) {
+        Err(UpdateError::Cover(CoverError::RefinementIncomplete { .. })) => {}
+        other => panic!("expected RefinementIncomplete, got {other:?}"),
+    }
+    assert_eq!(before, report_without_time(inc.cover()));
+    let good = room(2.0).scene().unwrap();
+    inc.update(&good).unwrap();
+    assert!(
+        inc.last_update().rebuilt,
+        "the update after a failure rebuilds"
+    );
+    identical(inc.cover(), &decompose(&good, &opts).unwrap()).unwrap();
+}

@@ -785,9 +785,12 @@ pub fn check_structure(cover: &JointCover, rel: f64) {
         // Every cell has the region's adjacency set; in 3D, a cell of an absorbed sampling
         // fragment may have a smaller one, which is then the set of another region (the one
         // the fragment was cut from).
+        // `absorbed` counts exactly those cells, and the region's own set is on some cell.
+        let mut other = 0;
         for &c in &members[i] {
             let own = cell_set(cover, c);
             if own != region.label.obstacles {
+                other += 1;
                 assert!(
                     cover.dim() == 3
                         && own.iter().all(|o| region.label.obstacles.contains(o))
@@ -797,6 +800,16 @@ pub fn check_structure(cover: &JointCover, rel: f64) {
                 );
             }
         }
+        assert_eq!(
+            region.absorbed, other,
+            "region {}: absorbed count against cells with another set",
+            region.label
+        );
+        assert!(
+            other < members[i].len(),
+            "region {} has no cell of its own set",
+            region.label
+        );
     }
     assert!(
         (sum - cover.free_measure).abs() <= rel * cover.free_measure,
