@@ -14,8 +14,6 @@
 //! those tetrahedra without crossing link facets, and splice the flooded tetrahedra into the
 //! hole.
 
-use std::collections::HashSet;
-
 use crate::Error;
 use crate::mesh3::{FACET_OUT, GHOST, MAX_SLOTS, Mesh3, NONE};
 use crate::tri3::{build_mesh, canonical_triangle};
@@ -39,10 +37,7 @@ impl Mesh3 {
         }
         // The star of v, and its link facets (the facets opposite v), each seen from outside
         // its star tetrahedron, with the packed tetrahedron beyond it.
-        // (Membership by a set: the star of a sample on a large empty face has hundreds of
-        // tetrahedra, and a linear search made this quadratic.)
         let mut star = vec![t0];
-        let mut in_star: HashSet<u32> = HashSet::from([t0]);
         let mut link_keys: Vec<([u32; 3], u32)> = Vec::new();
         let mut i = 0;
         while let Some(&t) = star.get(i) {
@@ -55,7 +50,7 @@ impl Mesh3 {
                     continue;
                 }
                 let u = n[k] >> 2;
-                if in_star.insert(u) {
+                if !star.contains(&u) {
                     star.push(u);
                 }
             }
