@@ -490,22 +490,22 @@ impl IncrementalCover3 {
                     next.insert(k, None);
                 }
             }
+            // Finished as the rebuild is: no new point, and no fix at all (fixes asking only for
+            // existing points are a stall there).
             if round == MAX_ROUNDS {
-                finished = added.is_empty();
+                finished = kept.is_empty();
+                break;
+            }
+            if added.is_empty() {
+                finished = kept.is_empty();
+                new_fixes.push(kept);
                 break;
             }
             new_fixes.push(kept);
-            if added.is_empty() {
-                finished = true;
-                break;
-            }
             rounds = round + 1;
         }
         if !finished {
-            // The rebuild runs out of rounds too: the update rebuilds for its error. (A stall,
-            // fixes asking only for existing points, which the rebuild also reports, cannot be
-            // seen here; build3::progressing_point's points lie strictly inside their
-            // tetrahedra's balls, so they are never existing points.)
+            // The rebuild runs out of rounds or stalls too: the update rebuilds for its error.
             return Err(CoverError::RefinementIncomplete {
                 rounds,
                 resolution: h,

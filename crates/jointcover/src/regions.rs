@@ -483,7 +483,7 @@ type FacesShared = Vec<(usize, u32)>;
 /// whether the piece is separate depends on the sampling. (Two components meeting only on
 /// such a contact, like the two wedges of a pair of boxes along their shared edge, lie on
 /// either side of it and are two regions.) Its cells join the face neighbours of the set
-/// `T ⊇ S` it shares most faces with, as if their set were `T`: all unsplit regions of `T` it
+/// `T ⊋ S` it shares most faces with, as if their set were `T`: all unsplit regions of `T` it
 /// touches merge with it into one (if all are split, the one it shares most faces with), when
 /// the union has `χ = 1`; otherwise the next such set is tried, and if none will do, it stays
 /// a region. `sets` are the interned sets.
@@ -556,9 +556,12 @@ pub(crate) fn absorb_fragments(
         }
     }
     fragments.sort_by_key(|&i| (raw[i].cells.len(), i));
+    let listed: Vec<usize> = raw.iter().map(|r| r.cells.len()).collect();
     let mut gone = vec![false; raw.len()];
     for f in fragments {
-        if gone[f] {
+        // A fragment that has grown since (a smaller one merged it with its parent) is no
+        // longer a cut-off piece.
+        if gone[f] || raw[f].cells.len() != listed[f] {
             continue;
         }
         let mut shared: BTreeMap<u32, usize> = BTreeMap::new();
@@ -575,7 +578,9 @@ pub(crate) fn absorb_fragments(
         let mut by_target_set: BTreeMap<u32, (usize, FacesShared)> = BTreeMap::new();
         for (l, n) in shared {
             let theirs = &sets[raw[l as usize].set as usize];
-            if own.iter().all(|o| theirs.binary_search(o).is_ok()) {
+            if raw[l as usize].set != raw[f].set
+                && own.iter().all(|o| theirs.binary_search(o).is_ok())
+            {
                 let e = by_target_set.entry(raw[l as usize].set).or_default();
                 e.0 += n;
                 e.1.push((n, l));
