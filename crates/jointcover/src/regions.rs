@@ -477,12 +477,13 @@ type FacesShared = Vec<(usize, u32)>;
 
 /// 3D: absorbs *sampling fragments* into a neighbouring region. A fragment is a component of
 /// free cells with set `S`, not cut by the contractibility split, that shares a vertex but no
-/// face with a larger component of the same set `S` (ties: the later one), where the shared
-/// vertex is not on a contact of two of `S`'s obstacles: one sheet of the medial structure,
-/// cut apart where it is narrower than the samples (near its tips and narrow necks), so
-/// whether the piece is separate depends on the sampling. (Two components meeting only on
-/// such a contact, like the two wedges of a pair of boxes along their shared edge, lie on
-/// either side of it and are two regions.) Its cells join the face neighbours of the set
+/// face with a larger component of the same set `S` (ties: the later one), through free space
+/// around the shared vertex: one sheet of the medial structure, cut apart where it is
+/// narrower than the samples (near its tips and narrow necks), so whether the piece is
+/// separate depends on the sampling. (Two components meeting only on a contact of two
+/// obstacles, like the two wedges of a pair of boxes along their shared edge, lie on either
+/// side of it, with no free path around the vertex between them, and are two regions.) Its
+/// cells join the face neighbours of the set
 /// `T ⊋ S` it shares most faces with, as if their set were `T`: all unsplit regions of `T` it
 /// touches merge with it into one (if all are split, the one it shares most faces with), when
 /// the union has `χ = 1`; otherwise the next such set is tried, and if none will do, it stays
@@ -499,38 +500,61 @@ pub(crate) fn absorb_fragments(
             label[c as usize] = i as u32;
         }
     }
-    // Regions by set, and the sorted vertices of the regions whose set has more than one
-    // (leaving out vertices on a contact of two of the set's obstacles).
+    // Regions by set, and the sorted vertices of the regions whose set has more than one.
     let mut by_set: BTreeMap<u32, Vec<usize>> = BTreeMap::new();
     for (i, r) in raw.iter().enumerate() {
         by_set.entry(r.set).or_default().push(i);
     }
     let vertices = |r: &RawRegion| {
-        let set = &sets[r.set as usize];
-        let on_contact = |v: u32| {
-            mesh.owners(v)
-                .iter()
-                .filter(|o| set.binary_search(o).is_ok())
-                .count()
-                >= 2
-        };
         let mut v: Vec<u32> = r
             .cells
             .iter()
             .flat_map(|&c| mesh.corners(c).iter().copied())
-            .filter(|&v| !on_contact(v))
             .collect();
         v.sort_unstable();
         v.dedup();
         v
     };
-    let touch = |a: &[u32], b: &[u32]| {
+    let common = |a: &[u32], b: &[u32]| {
         let (mut i, mut j) = (0, 0);
+        let mut out = Vec::new();
         while i < a.len() && j < b.len() {
             match a[i].cmp(&b[j]) {
                 std::cmp::Ordering::Less => i += 1,
                 std::cmp::Ordering::Greater => j += 1,
-                std::cmp::Ordering::Equal => return true,
+                std::cmp::Ordering::Equal => {
+                    out.push(a[i]);
+                    i += 1;
+                    j += 1;
+                }
+            }
+        }
+        out
+    };
+    // Whether regions `i` and `j` meet at vertex `v` through free space: a walk from a cell
+    // of `i` around `v`, across faces of free cells, reaches a cell of `j`. On a contact of
+    // two obstacles (two boxes' shared edge) the free cells around `v` can fall into two
+    // groups, one on either side; regions in different groups do not touch there.
+    let meet_at = |v: u32, i: usize, j: usize| {
+        let Some(&start) = raw[i].cells.iter().find(|&&c| mesh.corners(c).contains(&v)) else {
+            return false;
+        };
+        let mut seen = vec![start];
+        let mut stack = vec![start];
+        while let Some(c) = stack.pop() {
+            for &nb in mesh.adjacent(c) {
+                if nb == NONE
+                    || label[nb as usize] == NONE
+                    || !mesh.corners(nb).contains(&v)
+                    || seen.contains(&nb)
+                {
+                    continue;
+                }
+                if label[nb as usize] == j as u32 {
+                    return true;
+                }
+                seen.push(nb);
+                stack.push(nb);
             }
         }
         false
@@ -546,11 +570,13 @@ pub(crate) fn absorb_fragments(
                 (raw[j].cells.len(), std::cmp::Reverse(j))
                     > (raw[i].cells.len(), std::cmp::Reverse(i))
             };
-            if members
-                .iter()
-                .enumerate()
-                .any(|(b, &j)| j != i && bigger(j) && touch(&verts[a], &verts[b]))
-            {
+            if members.iter().enumerate().any(|(b, &j)| {
+                j != i
+                    && bigger(j)
+                    && common(&verts[a], &verts[b])
+                        .into_iter()
+                        .any(|v| meet_at(v, i, j))
+            }) {
                 fragments.push(i);
             }
         }
