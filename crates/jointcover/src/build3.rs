@@ -176,14 +176,15 @@ fn mid(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
     ]
 }
 
-/// If the tetrahedron does not conform, a surface point to insert and the obstacle it is on.
+/// If the tetrahedron does not conform, its fix: a surface point to insert, the obstacle it is
+/// on, and the tetrahedron's circumscribed ball.
 fn nonconforming(
     spatial: &Spatial,
     features: &[Vec<[[f64; 3]; 2]>],
     pts: &[[f64; 3]; 4],
     verts: &[u32; 4],
     owners: &[Vec<ObstacleId>],
-) -> Option<([f64; 3], ObstacleId)> {
+) -> Option<Fix> {
     let c = centroid(pts);
     let mark = spatial.obstacle_at(&c);
     // Obstacles that could cut the tetrahedron: those its vertices lie on, and its own.
@@ -247,13 +248,17 @@ fn progressing_point(
     pts: &[[f64; 3]; 4],
     c: &[f64; 3],
     probe: &[f64; 3],
-) -> Option<([f64; 3], ObstacleId)> {
+) -> Option<Fix> {
     let ball = Ball::around(pts);
     if let Some(p) = refinement_point(spatial, features, o, probe)
         && ball.radius.is_finite()
         && dist(&p, &ball.center) < (1.0 - 1e-6) * ball.radius
     {
-        return Some((p, o));
+        return Some(Fix {
+            ball,
+            point: p,
+            on: o,
+        });
     }
     // Bisection on the segment, then onto the surface (a rounding error away at most).
     let inside_at = |x: &[f64; 3]| spatial.containment(o, x) == Containment::Inside;
@@ -271,7 +276,11 @@ fn progressing_point(
         }
     }
     let crossing = spatial.closest_boundary_point(o, &mid(&a, &b))?;
-    Some((crossing, o))
+    Some(Fix {
+        ball,
+        point: crossing,
+        on: o,
+    })
 }
 
 /// Where to add a sample so that the tetrahedra near `probe` conform to obstacle `o`: the
@@ -446,11 +455,7 @@ pub(crate) fn fixes_of(
         .filter_map(|&v| {
             let v = in_coordinate_order(points, v);
             let pts = v.map(|i| points[i as usize]);
-            nonconforming(spatial, features, &pts, &v, owners).map(|(point, on)| Fix {
-                ball: Ball::around(&pts),
-                point,
-                on,
-            })
+            nonconforming(spatial, features, &pts, &v, owners)
         })
         .collect()
 }

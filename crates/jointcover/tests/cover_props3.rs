@@ -71,6 +71,15 @@ proptest! {
     }
 }
 
+/// The 4 × 4 × 3 room of the random scenes, walls split, with `boxes`.
+fn room_of(boxes: Vec<([f64; 3], [f64; 3])>) -> Scene3 {
+    Scene3 {
+        size: [4.0, 4.0, 3.0],
+        walls: "split",
+        boxes,
+    }
+}
+
 /// Decomposes `s` at `h` and checks the structure and geometry oracles on the cover.
 fn checked_cover(s: &Scene3, h: f64) -> finer_jointcover::JointCover {
     let scene = s.scene();
@@ -91,14 +100,10 @@ fn checked_cover(s: &Scene3, h: f64) -> finer_jointcover::JointCover {
 /// straddling a face.
 #[test]
 fn touching_boxes_with_crossing_edges_conform() {
-    let s = Scene3 {
-        size: [4.0, 4.0, 3.0],
-        walls: "split",
-        boxes: vec![
-            ([2.0, 0.0, 0.0], [4.0, 2.0, 0.9018579363953476]),
-            ([0.0, 0.0, 0.0], [2.0, 1.6117953598972208, 1.5]),
-        ],
-    };
+    let s = room_of(vec![
+        ([2.0, 0.0, 0.0], [4.0, 2.0, 0.9018579363953476]),
+        ([0.0, 0.0, 0.0], [2.0, 1.6117953598972208, 1.5]),
+    ]);
     for h in [0.45, 0.3] {
         let c = checked_cover(&s, h);
         assert!(
@@ -117,14 +122,10 @@ fn touching_boxes_with_crossing_edges_conform() {
 /// crosses the face.
 #[test]
 fn stacked_boxes_sharing_an_edge_conform() {
-    let s = Scene3 {
-        size: [4.0, 4.0, 3.0],
-        walls: "split",
-        boxes: vec![
-            ([2.2787, 2.0, 0.0], [4.0, 3.67, 1.5]),
-            ([2.0, 2.0, 1.5], [3.48, 3.686, 3.0]),
-        ],
-    };
+    let s = room_of(vec![
+        ([2.2787, 2.0, 0.0], [4.0, 3.67, 1.5]),
+        ([2.0, 2.0, 1.5], [3.48, 3.686, 3.0]),
+    ]);
     for h in [0.6, 0.3] {
         checked_cover(&s, h);
     }
@@ -135,14 +136,10 @@ fn stacked_boxes_sharing_an_edge_conform() {
 /// a cover; at the default resolution the scene decomposes and conforms.
 #[test]
 fn a_step_far_below_h_is_an_error_not_a_straddling_cover() {
-    let s = Scene3 {
-        size: [4.0, 4.0, 3.0],
-        walls: "split",
-        boxes: vec![
-            ([0.0, 2.404_854_747_440_141_7, 1.5], [2.0, 3.75, 3.0]),
-            ([0.0, 2.404_855_747_440_141_7, 0.0], [1.75, 4.0, 1.5]),
-        ],
-    };
+    let s = room_of(vec![
+        ([0.0, 2.404_854_747_440_141_7, 1.5], [2.0, 3.75, 3.0]),
+        ([0.0, 2.404_855_747_440_141_7, 0.0], [1.75, 4.0, 1.5]),
+    ]);
     let scene = s.scene();
     let coarse = decompose(
         &scene,
@@ -159,23 +156,17 @@ fn a_step_far_below_h_is_an_error_not_a_straddling_cover() {
             other.map(|c| c.stats)
         ),
     }
-    let c = decompose(&scene, &DecomposeOptions::default()).unwrap();
-    check_structure(&c, 1e-6);
-    check_geometry3(&s, &scene, &c);
+    checked_cover(&s, finer_jointcover::default_resolution(&scene));
 }
 
 /// Two stacked boxes whose sides are 3.3e-4 apart (the random scenes' case): at `h = 0.6`
 /// refinement needs 31 rounds, more than the earlier limit of 24, and then conforms.
 #[test]
 fn a_step_of_3e_4_conforms_after_31_rounds() {
-    let s = Scene3 {
-        size: [4.0, 4.0, 3.0],
-        walls: "split",
-        boxes: vec![
-            ([0.0, 2.404_527_281_086_384_2, 1.5], [2.0, 3.75, 3.0]),
-            ([0.0, 2.404_855_747_440_141_7, 0.0], [1.75, 4.0, 1.5]),
-        ],
-    };
+    let s = room_of(vec![
+        ([0.0, 2.404_527_281_086_384_2, 1.5], [2.0, 3.75, 3.0]),
+        ([0.0, 2.404_855_747_440_141_7, 0.0], [1.75, 4.0, 1.5]),
+    ]);
     assert_eq!(checked_cover(&s, 0.6).stats.refinement_rounds, 31);
 }
 
@@ -184,14 +175,10 @@ fn a_step_of_3e_4_conforms_after_31_rounds() {
 /// and `h / 4`, not a sampling fragment absorbed into a neighbour.
 #[test]
 fn wedges_on_either_side_of_a_shared_edge_stay_two_regions() {
-    let s = Scene3 {
-        size: [4.0, 4.0, 3.0],
-        walls: "split",
-        boxes: vec![
-            ([1.0, 0.8, 0.0], [2.0, 2.0, 3.0]),
-            ([2.0, 2.0, 0.0], [3.3, 3.1, 3.0]),
-        ],
-    };
+    let s = room_of(vec![
+        ([1.0, 0.8, 0.0], [2.0, 2.0, 3.0]),
+        ([2.0, 2.0, 0.0], [3.3, 3.1, 3.0]),
+    ]);
     let scene = s.scene();
     let h = finer_jointcover::default_resolution(&scene);
     for divide in [1.0, 2.0, 4.0] {

@@ -341,21 +341,19 @@ fn edits_of_prisms_and_meshes_give_the_rebuilt_cover() {
 
 /// An update to a scene a rebuild cannot refine (a step of 1e-6 between two stacked boxes'
 /// sides at `h = 0.6`) fails like the rebuild and leaves the cover as it was; the next update
-/// rebuilds and equals a rebuild. Slow (51 s in release: the failing update replays 64
-/// rounds, then rebuilds them), so not in the default run:
-/// `cargo test --release -p finer-jointcover --test incremental3 -- --ignored`.
+/// rebuilds and equals a rebuild. (19 s in release, most of it the failing update's replay of
+/// 64 rounds; boxes half as wide as the random scenes' case, which took 51 s.)
 #[test]
-#[ignore = "51 s in release; run with --ignored"]
 fn a_failed_update_keeps_the_cover_and_the_next_one_rebuilds() {
     let room = |upper_y: f64| Room {
         size: [4.0, 4.0, 3.0],
         walls: "split",
         boxes: vec![
-            ("upper".into(), [0.0, upper_y, 1.5], [2.0, 3.75, 3.0]),
+            ("upper".into(), [0.0, upper_y, 1.5], [1.0, 3.75, 3.0]),
             (
                 "lower".into(),
                 [0.0, 2.404_855_747_440_141_7, 0.0],
-                [1.75, 4.0, 1.5],
+                [0.9, 4.0, 1.5],
             ),
         ],
     };

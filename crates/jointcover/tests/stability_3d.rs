@@ -53,7 +53,10 @@ fn cover_at(name: &str, divide: f64) -> JointCover {
 }
 
 fn cover_of(scene: &finer_jointcover::scene::Scene, divide: f64) -> JointCover {
-    let h = default_resolution(scene) / divide;
+    cover_with(scene, default_resolution(scene) / divide)
+}
+
+fn cover_with(scene: &finer_jointcover::scene::Scene, h: f64) -> JointCover {
     decompose(
         scene,
         &DecomposeOptions {
@@ -192,18 +195,7 @@ fn box_room_3d_survives_small_moves_of_the_box() {
     let scene = bundled::load("box-room-3d").unwrap().unwrap();
     let step = small_step(&scene);
     let h = default_resolution(&scene);
-    let at = |s: &finer_jointcover::scene::Scene| {
-        stable(
-            &decompose(
-                s,
-                &DecomposeOptions {
-                    resolution: Some(h),
-                },
-            )
-            .unwrap(),
-        )
-        .0
-    };
+    let at = |s: &finer_jointcover::scene::Scene| stable(&cover_with(s, h)).0;
     let base = at(&scene);
     for d in [
         [step, 0.0, 0.0],
@@ -223,18 +215,7 @@ fn three_boxes_3d_labels_and_g_a_survive_small_moves() {
     let scene = bundled::load("three-boxes-3d").unwrap().unwrap();
     let step = small_step(&scene);
     let h = default_resolution(&scene);
-    let at = |s: &finer_jointcover::scene::Scene| {
-        stable(
-            &decompose(
-                s,
-                &DecomposeOptions {
-                    resolution: Some(h),
-                },
-            )
-            .unwrap(),
-        )
-        .0
-    };
+    let at = |s: &finer_jointcover::scene::Scene| stable(&cover_with(s, h)).0;
     let base = at(&scene);
     for index in 0..3 {
         for d in [[step, 0.0, 0.0], [0.0, step, 0.0]] {
