@@ -17,6 +17,7 @@ use crate::CoverError;
 use crate::build2::obstacle_infos;
 use crate::cover::{JointCover, Stats, assemble};
 use crate::mesh::{CellKind, CellMesh};
+use crate::numbering::Numbering;
 use crate::sample3::{estimated_samples, owners_of, sample};
 use crate::scene::{Containment, ObstacleId, Scene, Spatial};
 
@@ -37,6 +38,8 @@ pub(crate) fn decompose_spatial(
 /// each vertex's owners, the samples' feature edges and the refinement's fixes by round.
 pub(crate) struct Refined3 {
     pub(crate) cover: JointCover,
+    /// The cover's points and cells as `mesh`'s vertices and tetrahedra (when kept).
+    pub(crate) numbering: Option<Numbering>,
     pub(crate) mesh: DelaunayMesh3,
     pub(crate) owners: Vec<Vec<ObstacleId>>,
     pub(crate) features: Vec<Vec<[[f64; 3]; 2]>>,
@@ -80,18 +83,19 @@ pub(crate) fn refine_spatial(
         });
     }
     clock.lap("conforming refinement");
-    let cover = finish_spatial(
+    let (cell_mesh, numbering) = spatial_cells(spatial, &mesh, &owners, &mut clock, keep);
+    let cover = assemble_spatial(
         scene,
         spatial,
         h,
-        &mesh,
-        &owners,
+        cell_mesh,
         refinement.rounds,
         clock,
         started,
     );
     Ok(Refined3 {
         cover,
+        numbering,
         mesh,
         owners,
         features,
@@ -101,32 +105,32 @@ pub(crate) fn refine_spatial(
     })
 }
 
-/// The cover of a refined tetrahedralization: cells marked free or obstacle, numbered
-/// canonically (so the cover depends on the tetrahedron set only), assembled.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn finish_spatial(
-    scene: &Scene,
+/// What a tetrahedron with these corners is: free, or the obstacle its centroid is in.
+pub(crate) fn cell_kind(spatial: &Spatial, corners: &[[f64; 3]; 4]) -> CellKind {
+    // (A sliver's centroid can lie on a face, where the summation order decides.)
+    let mut sorted = *corners;
+    sorted.sort_by(coordinate_order);
+    match spatial.obstacle_at(&centroid(&sorted)) {
+        Some(id) => CellKind::Obstacle(id),
+        None => CellKind::Free,
+    }
+}
+
+/// The canonical cell mesh of a refined tetrahedralization, and (when `numbered`) the
+/// correspondence of its points and cells with `mesh`'s vertices and tetrahedron ids.
+pub(crate) fn spatial_cells(
     spatial: &Spatial,
-    h: f64,
     mesh: &DelaunayMesh3,
     owners: &[Vec<ObstacleId>],
-    rounds: usize,
-    mut clock: crate::cover::PhaseClock,
-    started: std::time::Instant,
-) -> JointCover {
+    clock: &mut crate::cover::PhaseClock,
+    numbered: bool,
+) -> (CellMesh, Option<Numbering>) {
     let tri = mesh.to_triangulation();
     let points: Vec<[f64; 3]> = tri.points().to_vec();
     let cells: Vec<[u32; 4]> = tri.tetrahedra().to_vec();
     let kind: Vec<CellKind> = cells
         .par_iter()
-        .map(|v| {
-            // (A sliver's centroid can lie on a face, where the summation order decides.)
-            let c = centroid(&in_coordinate_order(&points, *v).map(|i| points[i as usize]));
-            match spatial.obstacle_at(&c) {
-                Some(id) => CellKind::Obstacle(id),
-                None => CellKind::Free,
-            }
-        })
+        .map(|v| cell_kind(spatial, &v.map(|i| points[i as usize])))
         .collect();
     clock.lap("obstacle cells");
     let empty: &[ObstacleId] = &[];
@@ -134,7 +138,7 @@ pub(crate) fn finish_spatial(
         .map(|i| owners.get(i).map_or(empty, |l| l.as_slice()))
         .collect();
     let (owner_start, owner_ids) = CellMesh::pack_owners(&lists);
-    let cell_mesh = crate::canonical::canonical_spatial(CellMesh {
+    let (cell_mesh, point_order, cell_order) = crate::canonical::canonical_spatial(CellMesh {
         dim: 3,
         points,
         cells,
@@ -143,7 +147,31 @@ pub(crate) fn finish_spatial(
         owner_start,
         owner_ids,
     });
+    // (Cells of `tri` are `mesh`'s tetrahedra in increasing id order.)
+    let numbering = numbered.then(|| {
+        let ids: Vec<u32> = mesh.tetrahedra().map(|(t, _)| t).collect();
+        let slot_of_cell = cell_order.iter().map(|&c| ids[c as usize]).collect();
+        Numbering::from_parts(
+            mesh.points().len(),
+            mesh.id_bound() as usize,
+            point_order,
+            slot_of_cell,
+        )
+    });
     clock.lap("canonical numbering");
+    (cell_mesh, numbering)
+}
+
+/// The cover of a canonical 3D cell mesh.
+pub(crate) fn assemble_spatial(
+    scene: &Scene,
+    spatial: &Spatial,
+    h: f64,
+    cell_mesh: CellMesh,
+    rounds: usize,
+    clock: crate::cover::PhaseClock,
+    started: std::time::Instant,
+) -> JointCover {
     let stats = Stats {
         seconds: 0.0,
         points: cell_mesh.points.len(),

@@ -97,11 +97,23 @@ const EVEN_FROM: [[[usize; 4]; 3]; 4] = [
     [[3, 0, 2, 1], [3, 1, 0, 2], [3, 2, 1, 0]],
 ];
 
+/// The even permutation of a tetrahedron's vertices (orientation kept) that lists them
+/// smallest first by `v`, as [`canonical_spatial`] orders them.
+pub(crate) fn smallest_even_permutation<K: Ord + Copy>(v: [K; 4]) -> [usize; 4] {
+    let s = (0..4).min_by_key(|&k| v[k]).unwrap_or(0);
+    EVEN_FROM[s]
+        .iter()
+        .min_by_key(|p| p.map(|k| v[k]))
+        .copied()
+        .unwrap_or([0, 1, 2, 3])
+}
+
 /// `mesh` (3D) with points in lexicographic order of their coordinates (points no cell uses
 /// dropped), each tetrahedron's vertices permuted evenly (orientation kept) to the smallest
 /// list, and tetrahedra in lexicographic order of their vertex lists: the 3D form of
 /// [`canonical_planar`], so the cover is a function of the tetrahedron set.
-pub(crate) fn canonical_spatial(mesh: CellMesh) -> CellMesh {
+/// Also returns the old index of every new point and of every new cell.
+pub(crate) fn canonical_spatial(mesh: CellMesh) -> (CellMesh, Vec<u32>, Vec<u32>) {
     let n = mesh.points.len();
     let mut used = vec![false; n];
     for c in &mesh.cells {
@@ -112,17 +124,7 @@ pub(crate) fn canonical_spatial(mesh: CellMesh) -> CellMesh {
     // Sorted as (key, index) records: contiguous, no lookups inside the comparisons.
     let mut keyed: Vec<((u64, u64, u64), u32)> = (0..n as u32)
         .filter(|&i| used[i as usize])
-        .map(|i| {
-            let p = &mesh.points[i as usize];
-            (
-                (
-                    total_order_key(p[0]),
-                    total_order_key(p[1]),
-                    total_order_key(p[2]),
-                ),
-                i,
-            )
-        })
+        .map(|i| (point_key3(&mesh.points[i as usize]), i))
         .collect();
     keyed.par_sort_unstable();
     let order: Vec<u32> = keyed.into_iter().map(|(_, i)| i).collect();
@@ -136,12 +138,7 @@ pub(crate) fn canonical_spatial(mesh: CellMesh) -> CellMesh {
         .zip(&mesh.neighbors)
         .map(|(c, nb)| {
             let v = c.map(|x| rank[x as usize]);
-            let s = (0..4).min_by_key(|&k| v[k]).unwrap_or(0);
-            let best = EVEN_FROM[s]
-                .iter()
-                .min_by_key(|p| p.map(|k| v[k]))
-                .copied()
-                .unwrap_or([0, 1, 2, 3]);
+            let best = smallest_even_permutation(v);
             (best.map(|k| v[k]), best.map(|k| nb[k]))
         })
         .collect();
@@ -195,7 +192,7 @@ pub(crate) fn canonical_spatial(mesh: CellMesh) -> CellMesh {
     let kind = cell_order.iter().map(|&c| mesh.kind[c as usize]).collect();
     let owners: Vec<&[crate::scene::ObstacleId]> = order.iter().map(|&i| mesh.owners(i)).collect();
     let (owner_start, owner_ids) = CellMesh::pack_owners(&owners);
-    CellMesh {
+    let canonical = CellMesh {
         dim: 3,
         points: order.iter().map(|&i| mesh.points[i as usize]).collect(),
         cells,
@@ -203,12 +200,31 @@ pub(crate) fn canonical_spatial(mesh: CellMesh) -> CellMesh {
         kind,
         owner_start,
         owner_ids,
-    }
+    };
+    (canonical, order, cell_order)
 }
 
 /// The key [`canonical_planar`] orders points by.
 pub(crate) fn point_key(p: &[f64; 3]) -> (u64, u64) {
     (total_order_key(p[0]), total_order_key(p[1]))
+}
+
+/// The key [`canonical_spatial`] orders points by.
+pub(crate) fn point_key3(p: &[f64; 3]) -> (u64, u64, u64) {
+    (
+        total_order_key(p[0]),
+        total_order_key(p[1]),
+        total_order_key(p[2]),
+    )
+}
+
+/// The order [`canonical_spatial`] gives tetrahedra (vertices already permuted), from the
+/// coordinates of their vertices instead of their numbers (see [`cell_coordinate_key`]).
+pub(crate) fn tetrahedron_coordinate_key(
+    points: &[[f64; 3]],
+    v: &[u32; 4],
+) -> [(u64, u64, u64); 4] {
+    v.map(|k| point_key3(&points[k as usize]))
 }
 
 /// The order [`canonical_planar`] gives cells, from the coordinates of their (rotated)

@@ -23,10 +23,14 @@ use smallvec::SmallVec;
 use finer_triangulate::{DelaunayMesh3, Insertion3, NO_NEIGHBOR};
 
 use crate::build3::{
-    Ball, Fix, MAX_ROUNDS, coordinate_order, finish_spatial, fixes_of, refine_spatial, round_points,
+    Ball, Fix, MAX_ROUNDS, assemble_spatial, cell_kind, coordinate_order, fixes_of, refine_spatial,
+    round_points,
 };
 use crate::cover::{JointCover, PhaseClock};
 use crate::incremental::UpdateError;
+use crate::mesh::{CellKind, CellMesh};
+use crate::numbering::Numbering;
+use crate::numbering3::SpatialEdit;
 use crate::sample3::{
     complete_owners, key, owner_tolerance, owners_of, sample_mesh, touching_crossings,
 };
@@ -112,6 +116,8 @@ pub struct IncrementalCover3 {
     /// Live points by position.
     points: HashMap<[u64; 3], PointInfo>,
     cover: JointCover,
+    /// The cover's points and cells as `mesh`'s vertices and tetrahedra.
+    numbering: Numbering,
     last: UpdateStats3,
     /// Set when an update failed part way: the kept state no longer matches `cover`, so the
     /// next update rebuilds.
@@ -215,6 +221,7 @@ impl IncrementalCover3 {
             rounds: built.refinement.rounds,
             points,
             cover: built.cover,
+            numbering: built.numbering.unwrap_or_default(),
             last: UpdateStats3::default(),
             stale: false,
         })
@@ -529,11 +536,15 @@ impl IncrementalCover3 {
         // 4. The tetrahedralization: points that went, then points that came.
         let mut changes: Vec<([u64; 3], Option<PointInfo>)> = next.into_iter().collect();
         changes.sort_by_key(|(k, _)| *k);
+        self.mesh.record_edits();
+        let mut removed_vertices = Vec::new();
+        let mut inserted_vertices = Vec::new();
         for (k, info) in &changes {
             if info.is_none()
                 && let Some(old) = self.points.remove(k)
             {
                 self.mesh.remove(old.vertex).map_err(CoverError::from)?;
+                removed_vertices.push(old.vertex);
                 stats.points_removed += 1;
             }
         }
@@ -544,7 +555,11 @@ impl IncrementalCover3 {
                 Some(old) => info.vertex = old.vertex,
                 None => {
                     match self.mesh.insert(info.p).map_err(CoverError::from)? {
-                        Insertion3::Vertex(v) | Insertion3::Duplicate(v) => info.vertex = v,
+                        Insertion3::Vertex(v) => {
+                            info.vertex = v;
+                            inserted_vertices.push(v);
+                        }
+                        Insertion3::Duplicate(v) => info.vertex = v,
                     }
                     stats.points_inserted += 1;
                 }
@@ -568,10 +583,45 @@ impl IncrementalCover3 {
             .filter_map(|k| self.points.get(k))
             .collect();
         near.sort_by(|a, b| coordinate_order(&a.p, &b.p));
+        let mut owner_changed = Vec::with_capacity(near.len());
         for info in near {
             self.owners[info.vertex as usize] = owners_now(new_spatial, info, tol);
+            owner_changed.push(info.vertex);
         }
+        if renumbered {
+            // Every owner list was renumbered.
+            owner_changed = self.numbering.vertex_of_point.clone();
+        }
+        let edits = self.mesh.take_edits();
         clock.lap("tetrahedralization edit");
+
+        // 5. The cell mesh in canonical numbering: the new cells spliced in, the kept cells
+        //    whose mark can have changed (those that can hold a point inside a changed
+        //    obstacle, before or after) marked again.
+        let mut cell_mesh = std::mem::replace(&mut self.cover.mesh, CellMesh::empty(3));
+        let cells = self.numbering.update_spatial(
+            &mut cell_mesh,
+            &SpatialEdit {
+                mesh: &self.mesh,
+                owners: &self.owners,
+                changed: &edits,
+                removed_vertices: &removed_vertices,
+                inserted_vertices: &inserted_vertices,
+                owner_changed: &owner_changed,
+            },
+            |corners| cell_kind(new_spatial, corners),
+        );
+        clock.lap("canonical numbering");
+        mark_again(
+            &mut cell_mesh,
+            &cells.inserted_at,
+            &owner_zone,
+            new_spatial,
+            |o| {
+                if renumbered { remap(o) } else { Some(o) }
+            },
+        );
+        clock.lap("obstacle cells");
         self.fixes = new_fixes;
         self.features = features;
         self.rounds = rounds;
@@ -580,12 +630,11 @@ impl IncrementalCover3 {
             return Err(UpdateError::NotSpatial);
         };
         let before = clock.phases.clone();
-        self.cover = finish_spatial(
+        self.cover = assemble_spatial(
             &self.scene,
             spatial,
             h,
-            &self.mesh,
-            &self.owners,
+            cell_mesh,
             rounds,
             PhaseClock::start(),
             started,
@@ -995,6 +1044,40 @@ fn renumber(
 }
 
 /// Whether two obstacle meshes are the same.
+/// Marks again the kept cells (not in `new_cells`, sorted) of `mesh` whose box meets `zone`,
+/// and gives every obstacle mark its new id (`new_id`; ids of removed obstacles cannot be
+/// marks outside the zone).
+fn mark_again(
+    mesh: &mut CellMesh,
+    new_cells: &[u32],
+    zone: &Zone,
+    spatial: &Spatial,
+    new_id: impl Fn(ObstacleId) -> Option<ObstacleId> + Sync,
+) {
+    use rayon::prelude::*;
+    let points = &mesh.points;
+    let cells = &mesh.cells;
+    mesh.kind.par_iter_mut().enumerate().for_each(|(c, kind)| {
+        if new_cells.binary_search(&(c as u32)).is_ok() {
+            return;
+        }
+        let corners = cells[c].map(|v| points[v as usize]);
+        let meets = (0..3).all(|k| {
+            let lo = corners.iter().map(|p| p[k]).fold(f64::INFINITY, f64::min);
+            let hi = corners
+                .iter()
+                .map(|p| p[k])
+                .fold(f64::NEG_INFINITY, f64::max);
+            lo <= zone.hi[k] && hi >= zone.lo[k]
+        });
+        if meets {
+            *kind = cell_kind(spatial, &corners);
+        } else if let CellKind::Obstacle(o) = *kind {
+            *kind = new_id(o).map_or(CellKind::Free, CellKind::Obstacle);
+        }
+    });
+}
+
 fn same_mesh(a: &Mesh, b: &Mesh) -> bool {
     a.vertices == b.vertices && a.triangles == b.triangles && a.shape == b.shape
 }

@@ -34,6 +34,7 @@ mod incremental3;
 pub mod label;
 pub mod mesh;
 mod numbering;
+mod numbering3;
 mod reassemble;
 mod regions;
 mod report;

@@ -40,6 +40,19 @@ pub struct CellMesh {
 }
 
 impl CellMesh {
+    /// A mesh of no cells.
+    pub(crate) fn empty(dim: usize) -> Self {
+        CellMesh {
+            dim,
+            points: Vec::new(),
+            cells: Vec::new(),
+            neighbors: Vec::new(),
+            kind: Vec::new(),
+            owner_start: vec![0],
+            owner_ids: Vec::new(),
+        }
+    }
+
     /// Number of vertices per cell (3 or 4).
     #[inline]
     pub fn arity(&self) -> usize {

@@ -200,7 +200,9 @@ impl Numbering {
         for i in points.first_changed()..points.end_changed() {
             self.point_of_vertex[self.vertex_of_point[i] as usize] = i as u32;
         }
-        self.update_owners(mesh, &points, old_points, e);
+        self.update_owners(mesh, &points, old_points, e.owner_changed, |v| {
+            e.owners.get(v).map_or(&[][..], |o| o.as_slice())
+        });
 
         self.cell_of_slot.resize(e.cdt.slot_count(), NONE);
         cells.splice(
@@ -242,41 +244,49 @@ impl Numbering {
         cells.splice(&mut cover.region_of, vec![NONE; k], || NONE);
         cells.splice(&mut cover.face_portal, vec![[NONE; 4]; k], || [NONE; 4]);
         clock.lap("numbering: splicing");
-        // Kept cells next to new ones point at them.
-        for &c in &cells.inserted_at {
-            for k in 0..3 {
-                let nb = mesh.neighbors[c as usize][k];
-                if nb == NONE
-                    || e.changed
-                        .binary_search(&self.slot_of_cell[nb as usize])
-                        .is_ok()
-                {
-                    continue;
-                }
-                let cv = mesh.cells[c as usize];
-                let back = (0..3)
-                    .find(|&j| !cv[..3].contains(&mesh.cells[nb as usize][j]))
-                    .unwrap_or(0);
-                mesh.neighbors[nb as usize][back] = c;
-            }
-        }
+        self.link_new_cells(mesh, &cells, e.changed);
         MeshDelta {
             cells,
             removed_regions,
         }
     }
 
-    /// Rewrites the packed owner lists of the points whose number or owners changed.
-    fn update_owners(
+    /// Points the kept neighbours of the new cells (`cells.inserted_at`) back at them;
+    /// `changed` are the slots the edit changed (sorted).
+    pub(crate) fn link_new_cells(&self, mesh: &mut CellMesh, cells: &Renumbering, changed: &[u32]) {
+        let arity = mesh.arity();
+        for &c in &cells.inserted_at {
+            for k in 0..arity {
+                let nb = mesh.neighbors[c as usize][k];
+                if nb == NONE
+                    || changed
+                        .binary_search(&self.slot_of_cell[nb as usize])
+                        .is_ok()
+                {
+                    continue;
+                }
+                let cv = mesh.cells[c as usize];
+                let back = (0..arity)
+                    .find(|&j| !cv[..arity].contains(&mesh.cells[nb as usize][j]))
+                    .unwrap_or(0);
+                mesh.neighbors[nb as usize][back] = c;
+            }
+        }
+    }
+
+    /// Rewrites the packed owner lists of the points whose number or owners changed
+    /// (`owner_changed`: vertices; `owners_of(v)`: vertex `v`'s owners after the edit).
+    pub(crate) fn update_owners<'o>(
         &self,
         mesh: &mut CellMesh,
         points: &Renumbering,
         old_points: usize,
-        e: &TriangulationEdit<'_>,
+        owner_changed: &[u32],
+        owners_of: impl Fn(usize) -> &'o [ObstacleId],
     ) {
         let mut first = points.first_changed();
         let mut end = points.end_changed();
-        for &v in e.owner_changed {
+        for &v in owner_changed {
             let p = self.point_of_vertex[v as usize];
             if p != NONE {
                 first = first.min(p as usize);
@@ -295,8 +305,7 @@ impl Numbering {
         let mut starts = Vec::with_capacity(end - first);
         for i in first..end {
             starts.push((a + ids.len()) as u32);
-            let v = self.vertex_of_point[i] as usize;
-            ids.extend_from_slice(e.owners.get(v).map_or(&[][..], |o| o.as_slice()));
+            ids.extend_from_slice(owners_of(self.vertex_of_point[i] as usize));
         }
         let diff = (a + ids.len()) as i64 - b as i64;
         mesh.owner_ids.splice(a..b, ids);
@@ -312,22 +321,25 @@ impl Numbering {
 /// Renumbers the neighbour ids held by the cells (old numbering, before the splice). If the
 /// cell count stays, only ids in the renumbered window change, and those are exactly the
 /// entries by which the window's cells' neighbours point back at them.
-fn renumber_neighbors(mesh: &mut CellMesh, cells: &Renumbering) {
+pub(crate) fn renumber_neighbors(mesh: &mut CellMesh, cells: &Renumbering) {
     if !cells.keeps_length() {
         cells.apply_all(mesh.neighbors.as_flattened_mut());
         return;
     }
+    let arity = mesh.arity();
     let mut fixes: Vec<(u32, usize, u32)> = Vec::new();
     for o in cells.old_changed() {
         let target = cells.apply(o as u32);
         let ov = mesh.cells[o];
-        for k in 0..3 {
+        for k in 0..arity {
             let x = mesh.neighbors[o][k];
             if x == NONE {
                 continue;
             }
             let xv = mesh.cells[x as usize];
-            let back = (0..3).find(|&j| !ov[..3].contains(&xv[j])).unwrap_or(0);
+            let back = (0..arity)
+                .find(|&j| !ov[..arity].contains(&xv[j]))
+                .unwrap_or(0);
             fixes.push((x, back, target));
         }
     }

@@ -262,6 +262,46 @@ impl DelaunayMesh3 {
             .filter(|&t| self.mesh.is_alive(t) && !self.mesh.is_ghost(t))
     }
 
+    /// Starts recording which tetrahedron ids edits change (see
+    /// [`take_edits`](Self::take_edits)); a recording already running starts again.
+    pub fn record_edits(&mut self) {
+        self.mesh.edits = Some(Vec::new());
+    }
+
+    /// The tetrahedron ids changed since [`record_edits`](Self::record_edits), ascending and
+    /// without repeats, and stops recording: every id whose tetrahedron went, came, or both
+    /// (a destroyed tetrahedron's id is reused for a new one). Ids not in the list hold the
+    /// same tetrahedron as when recording began; hull ghosts count too, so some listed ids
+    /// are neither [`tetrahedron`](Self::tetrahedron)s before nor after. Empty when nothing
+    /// was recorded.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use finer_triangulate::DelaunayMesh3;
+    ///
+    /// let cube: Vec<[f64; 3]> = (0..8)
+    ///     .map(|i| [(i & 1) as f64, (i >> 1 & 1) as f64, (i >> 2) as f64])
+    ///     .collect();
+    /// let mut mesh = DelaunayMesh3::new(&cube)?;
+    /// let before: Vec<(u32, [u32; 4])> = mesh.tetrahedra().collect();
+    /// mesh.record_edits();
+    /// mesh.insert([0.5, 0.5, 0.5])?;
+    /// let edits = mesh.take_edits();
+    /// // Every tetrahedron that is not where it was is listed.
+    /// for (t, v) in &before {
+    ///     assert!(mesh.tetrahedron(*t) == Some(*v) || edits.binary_search(t).is_ok());
+    /// }
+    /// assert!(mesh.created().all(|t| edits.binary_search(&t).is_ok()));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn take_edits(&mut self) -> Vec<u32> {
+        let mut edits = self.mesh.edits.take().unwrap_or_default();
+        edits.sort_unstable();
+        edits.dedup();
+        edits
+    }
+
     /// Locates `p` by walking from tetrahedron `hint` (any value is accepted). Ids in the answer
     /// are this mesh's tetrahedron ids.
     pub fn locate(&self, p: [f64; 3], hint: u32) -> Location3 {

@@ -366,6 +366,8 @@ pub(crate) struct Mesh3 {
     /// Tetrahedra created by the last insertion (the first is the new point's last-touched
     /// tetrahedron).
     pub(crate) created: Vec<u32>,
+    /// While recording: every slot released or allocated since recording began, in order.
+    pub(crate) edits: Option<Vec<u32>>,
 }
 
 /// Whether `p` is in conflict with the ghost on hull facet `(a, b, c)` (counter-clockwise seen
@@ -425,6 +427,7 @@ impl Mesh3 {
             scratch: CavityScratch::default(),
             side_scratch: Default::default(),
             created: Vec::new(),
+            edits: None,
         };
         let v = [a, b, c, d];
         let t0 = m.alloc(v);
@@ -463,13 +466,17 @@ impl Mesh3 {
         if v[3] == GHOST {
             self.ghosts += 1;
         }
-        if let Some(t) = self.free.pop() {
+        let t = if let Some(t) = self.free.pop() {
             self.tets[t as usize].set_v(v);
             t
         } else {
             self.tets.push(Tet::new(v, [NONE; 4]));
             (self.tets.len() - 1) as u32
+        };
+        if let Some(log) = &mut self.edits {
+            log.push(t);
         }
+        t
     }
 
     #[inline]
@@ -480,6 +487,9 @@ impl Mesh3 {
         self.tets[t as usize].set_v([DEAD; 4]);
         self.live -= 1;
         self.free.push(t);
+        if let Some(log) = &mut self.edits {
+            log.push(t);
+        }
     }
 
     /// Appends `count` free slots (for the parallel phase to hand out; see [`crate::par3`]).

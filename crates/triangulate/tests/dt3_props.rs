@@ -313,3 +313,54 @@ proptest! {
         check_removal(&surface_points, seed)?;
     }
 }
+
+/// Inserts `extra` and removes every third original vertex while recording, then checks the
+/// record: the tetrahedra after the edits are exactly those before at ids the record does not
+/// list, plus those now at listed ids.
+#[allow(clippy::unwrap_used)]
+fn check_edit_record(points: &[[f64; 3]], extra: &[[f64; 3]]) -> Result<(), TestCaseError> {
+    let Ok(mut m) = DelaunayMesh3::new(points) else {
+        return Ok(());
+    };
+    let before: Vec<(u32, [u32; 4])> = m.tetrahedra().collect();
+    m.record_edits();
+    for (i, p) in extra.iter().enumerate() {
+        m.insert(*p).unwrap();
+        let v = (3 * i) as u32;
+        if (v as usize) < points.len() && m.representative(v) == v {
+            match m.remove(v) {
+                Ok(()) | Err(Error::CannotRemove { .. }) => {}
+                Err(e) => return Err(TestCaseError::fail(format!("remove {v}: {e}"))),
+            }
+        }
+    }
+    let edits = m.take_edits();
+    prop_assert!(edits.windows(2).all(|w| w[0] < w[1]));
+    let listed = |t: &u32| edits.binary_search(t).is_ok();
+    let mut expected: Vec<(u32, [u32; 4])> =
+        before.into_iter().filter(|(t, _)| !listed(t)).collect();
+    expected.extend(edits.iter().filter_map(|&t| Some((t, m.tetrahedron(t)?))));
+    expected.sort_unstable();
+    let after: Vec<(u32, [u32; 4])> = m.tetrahedra().collect();
+    prop_assert_eq!(expected, after);
+    // Recording stopped: another edit is not listed.
+    m.insert([0.25, 0.5, 0.75]).unwrap();
+    prop_assert!(m.take_edits().is_empty());
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(cases(48))]
+
+    /// `DelaunayMesh3::take_edits` lists every tetrahedron id that insertions and removals
+    /// changed.
+    #[test]
+    fn the_edit_record_lists_every_changed_tetrahedron(
+        lattice_points in lattice(24),
+        float_points in floats(40),
+        extra in floats(12),
+    ) {
+        check_edit_record(&lattice_points, &extra)?;
+        check_edit_record(&float_points, &extra)?;
+    }
+}
