@@ -115,7 +115,7 @@ pub(crate) fn decompose_planar(
         [plane.bounds.min[0], plane.bounds.min[1], 0.0],
         [plane.bounds.max[0], plane.bounds.max[1], 0.0],
     );
-    let mut cover = assemble(mesh, obstacles, h, bounds, free, stats);
+    let mut cover = assemble(mesh, obstacles, h, bounds, free, stats, None);
     cover.stats.seconds = started.elapsed().as_secs_f64();
     Ok(cover)
 }

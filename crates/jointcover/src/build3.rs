@@ -18,6 +18,7 @@ use crate::build2::obstacle_infos;
 use crate::cover::{JointCover, Stats, assemble};
 use crate::mesh::{CellKind, CellMesh};
 use crate::numbering::Numbering;
+use crate::regions::FloodMemo;
 use crate::sample3::{estimated_samples, owners_of, sample};
 use crate::scene::{Containment, ObstacleId, Scene, Spatial};
 
@@ -40,6 +41,8 @@ pub(crate) struct Refined3 {
     pub(crate) cover: JointCover,
     /// The cover's points and cells as `mesh`'s vertices and tetrahedra (when kept).
     pub(crate) numbering: Option<Numbering>,
+    /// The cover's flood, for the next one (filled when kept).
+    pub(crate) memo: FloodMemo,
     pub(crate) mesh: DelaunayMesh3,
     pub(crate) owners: Vec<Vec<ObstacleId>>,
     pub(crate) features: Vec<Vec<[[f64; 3]; 2]>>,
@@ -84,6 +87,7 @@ pub(crate) fn refine_spatial(
     }
     clock.lap("conforming refinement");
     let (cell_mesh, numbering) = spatial_cells(spatial, &mesh, &owners, &mut clock, keep);
+    let mut memo = keep.then(FloodMemo::default);
     let cover = assemble_spatial(
         scene,
         spatial,
@@ -92,10 +96,12 @@ pub(crate) fn refine_spatial(
         refinement.rounds,
         clock,
         started,
+        memo.as_mut(),
     );
     Ok(Refined3 {
         cover,
         numbering,
+        memo: memo.unwrap_or_default(),
         mesh,
         owners,
         features,
@@ -162,7 +168,8 @@ pub(crate) fn spatial_cells(
     (cell_mesh, numbering)
 }
 
-/// The cover of a canonical 3D cell mesh.
+/// The cover of a canonical 3D cell mesh (see [`assemble`] for `memo`).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn assemble_spatial(
     scene: &Scene,
     spatial: &Spatial,
@@ -171,6 +178,7 @@ pub(crate) fn assemble_spatial(
     rounds: usize,
     clock: crate::cover::PhaseClock,
     started: std::time::Instant,
+    memo: Option<&mut FloodMemo>,
 ) -> JointCover {
     let stats = Stats {
         seconds: 0.0,
@@ -181,7 +189,15 @@ pub(crate) fn assemble_spatial(
     };
     let free = free_volume(spatial);
     let bounds = (spatial.bounds.min, spatial.bounds.max);
-    let mut cover = assemble(cell_mesh, obstacle_infos(scene), h, bounds, free, stats);
+    let mut cover = assemble(
+        cell_mesh,
+        obstacle_infos(scene),
+        h,
+        bounds,
+        free,
+        stats,
+        memo,
+    );
     cover.stats.seconds = started.elapsed().as_secs_f64();
     cover
 }

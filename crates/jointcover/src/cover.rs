@@ -8,7 +8,9 @@ use num_bigint::BigInt;
 use crate::graph::{ObstacleGraph, RegionComplex};
 use crate::label::{RegionLabel, paper_label};
 use crate::mesh::{CellMesh, NONE};
-use crate::regions::{RawRegion, SetTable, absorb_fragments, cell_sets, flood_regions};
+use crate::regions::{
+    FloodMemo, RawRegion, SetTable, absorb_fragments, cell_sets, flood_regions_remembering,
+};
 use crate::scene::ObstacleId;
 
 /// Index of a region in [`JointCover::regions`].
@@ -180,7 +182,8 @@ impl JointCover {
 }
 
 /// Turns a marked cell mesh into a joint cover (everything but the scene-dependent fields,
-/// which the caller fills in).
+/// which the caller fills in); with a `memo` of an earlier flood of the mesh before an edit,
+/// only the components that changed are checked and split again (and the memo follows).
 pub(crate) fn assemble(
     mesh: CellMesh,
     obstacles: Vec<ObstacleInfo>,
@@ -188,13 +191,14 @@ pub(crate) fn assemble(
     bounds: ([f64; 3], [f64; 3]),
     free_measure: f64,
     stats: Stats,
+    memo: Option<&mut FloodMemo>,
 ) -> JointCover {
     let mut stats = stats;
     let mut clock = PhaseClock::start();
     let mut table = SetTable::default();
     let set_of = cell_sets(&mesh, &mut table);
     clock.lap("adjacency sets");
-    let raw = flood_regions(&mesh, &set_of);
+    let raw = flood_regions_remembering(&mesh, &set_of, memo);
     clock.lap("regions");
     let raw = if mesh.dim == 3 {
         let absorbed = absorb_fragments(&mesh, raw, &table.sets);

@@ -901,6 +901,7 @@ impl Tracked {
             bounds,
             free_area(plane),
             stats,
+            None,
         );
         cover.stats.seconds = started.elapsed().as_secs_f64();
         let numbering = Numbering::from_parts(

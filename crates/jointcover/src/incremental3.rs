@@ -31,6 +31,7 @@ use crate::incremental::UpdateError;
 use crate::mesh::{CellKind, CellMesh};
 use crate::numbering::Numbering;
 use crate::numbering3::SpatialEdit;
+use crate::regions::FloodMemo;
 use crate::sample3::{
     complete_owners, key, owner_tolerance, owners_of, sample_mesh, touching_crossings,
 };
@@ -118,6 +119,8 @@ pub struct IncrementalCover3 {
     cover: JointCover,
     /// The cover's points and cells as `mesh`'s vertices and tetrahedra.
     numbering: Numbering,
+    /// The cover's flood (components and their regions).
+    memo: FloodMemo,
     last: UpdateStats3,
     /// Set when an update failed part way: the kept state no longer matches `cover`, so the
     /// next update rebuilds.
@@ -222,6 +225,7 @@ impl IncrementalCover3 {
             points,
             cover: built.cover,
             numbering: built.numbering.unwrap_or_default(),
+            memo: built.memo,
             last: UpdateStats3::default(),
             stale: false,
         })
@@ -612,7 +616,7 @@ impl IncrementalCover3 {
             |corners| cell_kind(new_spatial, corners),
         );
         clock.lap("canonical numbering");
-        mark_again(
+        let remarked = mark_again(
             &mut cell_mesh,
             &cells.inserted_at,
             &owner_zone,
@@ -622,6 +626,22 @@ impl IncrementalCover3 {
             },
         );
         clock.lap("obstacle cells");
+        // Kept cells whose adjacency set or kind may have changed: those with a vertex whose
+        // owners were found again, and those whose mark changed.
+        let mut owners_changed = vec![false; cell_mesh.points.len()];
+        for &v in &owner_changed {
+            let p = self.numbering.point_of_vertex[v as usize];
+            if p != crate::mesh::NONE {
+                owners_changed[p as usize] = true;
+            }
+        }
+        let cell_points = &cell_mesh.cells;
+        self.memo.renumber(&cells, |c| {
+            remarked.binary_search(&c).is_ok()
+                || cell_points[c as usize]
+                    .iter()
+                    .any(|&p| owners_changed[p as usize])
+        });
         self.fixes = new_fixes;
         self.features = features;
         self.rounds = rounds;
@@ -638,6 +658,7 @@ impl IncrementalCover3 {
             rounds,
             PhaseClock::start(),
             started,
+            Some(&mut self.memo),
         );
         stats.phases = before;
         stats.phases.extend(self.cover.stats.phases.iter().cloned());
@@ -1046,36 +1067,43 @@ fn renumber(
 /// Whether two obstacle meshes are the same.
 /// Marks again the kept cells (not in `new_cells`, sorted) of `mesh` whose box meets `zone`,
 /// and gives every obstacle mark its new id (`new_id`; ids of removed obstacles cannot be
-/// marks outside the zone).
+/// marks outside the zone). Returns the kept cells whose mark changed from free to obstacle
+/// or back, ascending.
 fn mark_again(
     mesh: &mut CellMesh,
     new_cells: &[u32],
     zone: &Zone,
     spatial: &Spatial,
     new_id: impl Fn(ObstacleId) -> Option<ObstacleId> + Sync,
-) {
+) -> Vec<u32> {
     use rayon::prelude::*;
     let points = &mesh.points;
     let cells = &mesh.cells;
-    mesh.kind.par_iter_mut().enumerate().for_each(|(c, kind)| {
-        if new_cells.binary_search(&(c as u32)).is_ok() {
-            return;
-        }
-        let corners = cells[c].map(|v| points[v as usize]);
-        let meets = (0..3).all(|k| {
-            let lo = corners.iter().map(|p| p[k]).fold(f64::INFINITY, f64::min);
-            let hi = corners
-                .iter()
-                .map(|p| p[k])
-                .fold(f64::NEG_INFINITY, f64::max);
-            lo <= zone.hi[k] && hi >= zone.lo[k]
-        });
-        if meets {
-            *kind = cell_kind(spatial, &corners);
-        } else if let CellKind::Obstacle(o) = *kind {
-            *kind = new_id(o).map_or(CellKind::Free, CellKind::Obstacle);
-        }
-    });
+    mesh.kind
+        .par_iter_mut()
+        .enumerate()
+        .filter_map(|(c, kind)| {
+            if new_cells.binary_search(&(c as u32)).is_ok() {
+                return None;
+            }
+            let was_free = *kind == CellKind::Free;
+            let corners = cells[c].map(|v| points[v as usize]);
+            let meets = (0..3).all(|k| {
+                let lo = corners.iter().map(|p| p[k]).fold(f64::INFINITY, f64::min);
+                let hi = corners
+                    .iter()
+                    .map(|p| p[k])
+                    .fold(f64::NEG_INFINITY, f64::max);
+                lo <= zone.hi[k] && hi >= zone.lo[k]
+            });
+            if meets {
+                *kind = cell_kind(spatial, &corners);
+            } else if let CellKind::Obstacle(o) = *kind {
+                *kind = new_id(o).map_or(CellKind::Free, CellKind::Obstacle);
+            }
+            (was_free != (*kind == CellKind::Free)).then_some(c as u32)
+        })
+        .collect()
 }
 
 fn same_mesh(a: &Mesh, b: &Mesh) -> bool {

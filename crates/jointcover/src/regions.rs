@@ -26,6 +26,7 @@
 
 use std::collections::{BTreeMap, VecDeque};
 
+use crate::canonical::Renumbering;
 use crate::mesh::{CellMesh, NONE};
 use crate::scene::ObstacleId;
 
@@ -178,11 +179,75 @@ pub(crate) fn cell_sets(mesh: &CellMesh, table: &mut SetTable) -> Vec<u32> {
 /// joining a neighbour only when its adjacency set is the same. Components are split until
 /// contractible (see the module documentation).
 pub(crate) fn flood_regions(mesh: &impl Cells, set_of: &[u32]) -> Vec<RawRegion> {
+    flood_regions_remembering(mesh, set_of, None)
+}
+
+/// The components of a flood and the regions flooding made of each, kept so that the flood
+/// of an edited mesh can take over the components that did not change instead of checking
+/// and splitting them again (a component's regions depend on its cells alone, and an edit
+/// keeps the order of kept cells).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct FloodMemo {
+    /// The component of each cell ([`NONE`]: an obstacle cell, or a cell changed since).
+    component_of: Vec<u32>,
+    /// Each component's cell count and its regions as flooding made them.
+    components: Vec<(u32, Vec<RawRegion>)>,
+}
+
+impl FloodMemo {
+    /// Follows an edit of the mesh: `cells` renumbers the old cells (its `inserted_at` are
+    /// the new ones), and `changed(c)` says whether kept cell `c` (new number) may have
+    /// changed its adjacency set or kind. Components holding a new or changed cell are
+    /// flooded again.
+    pub(crate) fn renumber(&mut self, cells: &Renumbering, changed: impl Fn(u32) -> bool) {
+        let fresh = cells.inserted_at.len();
+        cells.splice(&mut self.component_of, vec![NONE; fresh], || NONE);
+        for (c, k) in self.component_of.iter_mut().enumerate() {
+            if *k != NONE && changed(c as u32) {
+                *k = NONE;
+            }
+        }
+        for (_, raw) in &mut self.components {
+            for r in raw {
+                cells.apply_all(&mut r.cells);
+            }
+        }
+    }
+
+    /// The regions remembered for the component `cells` (sorted), if it did not change.
+    fn recall(&self, cells: &[u32], set: u32) -> Option<Vec<RawRegion>> {
+        let k = *self.component_of.get(*cells.first()? as usize)?;
+        let (size, raw) = self.components.get(k as usize)?;
+        let same = *size as usize == cells.len()
+            && cells.iter().all(|&c| self.component_of[c as usize] == k);
+        same.then(|| {
+            raw.iter()
+                .map(|r| RawRegion {
+                    set,
+                    cells: r.cells.clone(),
+                    ..*r
+                })
+                .collect()
+        })
+    }
+}
+
+/// [`flood_regions`], taking over the unchanged components remembered in `memo` and
+/// remembering this flood's components there.
+pub(crate) fn flood_regions_remembering(
+    mesh: &impl Cells,
+    set_of: &[u32],
+    memo: Option<&mut FloodMemo>,
+) -> Vec<RawRegion> {
     let n = mesh.count();
     // label[c]: the part cell c currently belongs to (NONE: obstacle or not yet reached).
     let mut label = vec![NONE; n];
     let mut next_label = 0u32;
     let mut out = Vec::new();
+    let mut remembered = memo.as_ref().map(|_| FloodMemo {
+        component_of: vec![NONE; n],
+        components: Vec::new(),
+    });
     for start in 0..n as u32 {
         if label[start as usize] != NONE || set_of[start as usize] == NONE {
             continue;
@@ -191,26 +256,47 @@ pub(crate) fn flood_regions(mesh: &impl Cells, set_of: &[u32]) -> Vec<RawRegion>
         let id = next_label;
         next_label += 1;
         let cells = grow(mesh, start, &mut label, id, |c| set_of[c as usize] == set);
-        let chi = euler_of(mesh, &label, id, &cells);
-        if chi == 1 {
-            out.push(RawRegion {
-                set,
-                cells,
-                split: false,
-                contractible: true,
-                absorbed: 0,
-            });
-        } else {
-            out.extend(split_until_contractible(
-                mesh,
-                set,
-                cells,
-                &mut label,
-                &mut next_label,
-            ));
+        let recalled = memo.as_deref().and_then(|m| m.recall(&cells, set));
+        let regions = match recalled {
+            Some(regions) => regions,
+            None => component_regions(mesh, set, cells.clone(), &mut label, &mut next_label),
+        };
+        if let Some(r) = &mut remembered {
+            let k = r.components.len() as u32;
+            for &c in &cells {
+                r.component_of[c as usize] = k;
+            }
+            r.components.push((cells.len() as u32, regions.clone()));
         }
+        out.extend(regions);
+    }
+    if let (Some(m), Some(r)) = (memo, remembered) {
+        *m = r;
     }
     out
+}
+
+/// The regions of one component (`cells` sorted, labelled `id = *next_label - 1`).
+fn component_regions(
+    mesh: &impl Cells,
+    set: u32,
+    cells: Vec<u32>,
+    label: &mut [u32],
+    next_label: &mut u32,
+) -> Vec<RawRegion> {
+    let id = *next_label - 1;
+    let chi = euler_of(mesh, label, id, &cells);
+    if chi == 1 {
+        vec![RawRegion {
+            set,
+            cells,
+            split: false,
+            contractible: true,
+            absorbed: 0,
+        }]
+    } else {
+        split_until_contractible(mesh, set, cells, label, next_label)
+    }
 }
 
 /// Breadth-first growth from `start` over cells accepted by `accept` that are not yet labelled
