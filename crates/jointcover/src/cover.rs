@@ -9,7 +9,8 @@ use crate::graph::{ObstacleGraph, RegionComplex};
 use crate::label::{RegionLabel, paper_label};
 use crate::mesh::{CellMesh, NONE};
 use crate::regions::{
-    FloodMemo, RawRegion, SetTable, absorb_fragments, cell_sets, flood_regions_remembering,
+    FloodMemo, RawRegion, SetTable, absorb_fragments, cell_sets_remembering,
+    flood_regions_remembering,
 };
 use crate::scene::ObstacleId;
 
@@ -196,7 +197,8 @@ pub(crate) fn assemble(
     let mut stats = stats;
     let mut clock = PhaseClock::start();
     let mut table = SetTable::default();
-    let set_of = cell_sets(&mesh, &mut table);
+    let mut memo = memo;
+    let set_of = cell_sets_remembering(&mesh, &mut table, memo.as_deref_mut());
     clock.lap("adjacency sets");
     let raw = flood_regions_remembering(&mesh, &set_of, memo);
     clock.lap("regions");

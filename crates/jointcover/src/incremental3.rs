@@ -636,7 +636,7 @@ impl IncrementalCover3 {
             }
         }
         let cell_points = &cell_mesh.cells;
-        self.memo.renumber(&cells, |c| {
+        self.memo.renumber(&cell_mesh, &cells, |c| {
             remarked.binary_search(&c).is_ok()
                 || cell_points[c as usize]
                     .iter()

@@ -160,6 +160,48 @@ impl SetTable {
     }
 }
 
+/// [`cell_sets`], taking the sets of the cells that did not change from `memo` (interned in
+/// the same order, so the ids are those [`cell_sets`] gives), and remembering them there.
+pub(crate) fn cell_sets_remembering(
+    mesh: &CellMesh,
+    table: &mut SetTable,
+    memo: Option<&mut FloodMemo>,
+) -> Vec<u32> {
+    let Some(memo) = memo else {
+        return cell_sets(mesh, table);
+    };
+    if memo.set_of.len() != mesh.cells.len() {
+        memo.set_of = cell_sets(mesh, table);
+        memo.sets = table.sets.clone();
+        return memo.set_of.clone();
+    }
+    let mut buffer = Vec::new();
+    let mut new_id = vec![NONE; memo.sets.len()];
+    let set_of: Vec<u32> = (0..mesh.cells.len() as u32)
+        .map(|c| {
+            if !mesh.is_free(c) {
+                return NONE;
+            }
+            match memo.set_of[c as usize] {
+                UNKNOWN | NONE => {
+                    mesh.adjacency_set_into(c, &mut buffer);
+                    table.intern(&buffer)
+                }
+                old => {
+                    let id = &mut new_id[old as usize];
+                    if *id == NONE {
+                        *id = table.intern(&memo.sets[old as usize]);
+                    }
+                    *id
+                }
+            }
+        })
+        .collect();
+    memo.set_of = set_of.clone();
+    memo.sets = table.sets.clone();
+    set_of
+}
+
 /// The adjacency set id of every free cell (`NONE` for obstacle cells).
 pub(crate) fn cell_sets(mesh: &CellMesh, table: &mut SetTable) -> Vec<u32> {
     let mut buffer = Vec::new();
@@ -183,53 +225,112 @@ pub(crate) fn flood_regions(mesh: &impl Cells, set_of: &[u32]) -> Vec<RawRegion>
 }
 
 /// The components of a flood and the regions flooding made of each, kept so that the flood
-/// of an edited mesh can take over the components that did not change instead of checking
-/// and splitting them again (a component's regions depend on its cells alone, and an edit
-/// keeps the order of kept cells).
+/// of an edited mesh can take over the components that did not change instead of flooding,
+/// checking and splitting them again (a component's regions depend on its cells alone, and an
+/// edit keeps the order of kept cells); with the cells' adjacency sets.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct FloodMemo {
     /// The component of each cell ([`NONE`]: an obstacle cell, or a cell changed since).
     component_of: Vec<u32>,
-    /// Each component's cell count and its regions as flooding made them.
-    components: Vec<(u32, Vec<RawRegion>)>,
+    /// The components.
+    components: Vec<Component>,
+    /// The adjacency set of each cell, as an id into `sets` ([`NONE`]: obstacle cell;
+    /// [`UNKNOWN`]: a cell changed since).
+    set_of: Vec<u32>,
+    /// The interned sets `set_of` refers to.
+    sets: Vec<Vec<ObstacleId>>,
 }
 
+/// A component of a flood: its cells (sorted), its regions, and whether it is known to be
+/// the same since (no cell of it or next to it changed).
+#[derive(Debug, Clone)]
+struct Component {
+    cells: Vec<u32>,
+    regions: Vec<RawRegion>,
+    clean: bool,
+}
+
+/// A cell whose adjacency set is to be found again.
+const UNKNOWN: u32 = NONE - 1;
+
 impl FloodMemo {
-    /// Follows an edit of the mesh: `cells` renumbers the old cells (its `inserted_at` are
-    /// the new ones), and `changed(c)` says whether kept cell `c` (new number) may have
-    /// changed its adjacency set or kind. Components holding a new or changed cell are
-    /// flooded again.
-    pub(crate) fn renumber(&mut self, cells: &Renumbering, changed: impl Fn(u32) -> bool) {
-        let fresh = cells.inserted_at.len();
-        cells.splice(&mut self.component_of, vec![NONE; fresh], || NONE);
-        for (c, k) in self.component_of.iter_mut().enumerate() {
-            if *k != NONE && changed(c as u32) {
-                *k = NONE;
+    /// Follows an edit of `mesh` (already edited): `cells` renumbers the old cells (its
+    /// `inserted_at` are the new ones), and `changed(c)` says whether kept cell `c` (new
+    /// number) may have changed its adjacency set or kind. Components holding a changed
+    /// cell or next to a new or changed one are flooded again.
+    pub(crate) fn renumber(
+        &mut self,
+        mesh: &CellMesh,
+        cells: &Renumbering,
+        changed: impl Fn(u32) -> bool,
+    ) {
+        let mut dirty = vec![false; self.components.len()];
+        for o in cells.old_changed() {
+            let k = self.component_of.get(o).copied().unwrap_or(NONE);
+            if k != NONE && cells.apply(o as u32) == NONE {
+                dirty[k as usize] = true;
             }
         }
-        for (_, raw) in &mut self.components {
-            for r in raw {
+        let fresh = cells.inserted_at.len();
+        cells.splice(&mut self.component_of, vec![NONE; fresh], || NONE);
+        cells.splice(&mut self.set_of, vec![UNKNOWN; fresh], || UNKNOWN);
+        let mut touched: Vec<u32> = cells.inserted_at.clone();
+        for c in 0..self.set_of.len() {
+            if self.set_of[c] != UNKNOWN && changed(c as u32) {
+                if let Some(d) = dirty.get_mut(self.component_of[c] as usize) {
+                    *d = true;
+                }
+                self.component_of[c] = NONE;
+                self.set_of[c] = UNKNOWN;
+                touched.push(c as u32);
+            }
+        }
+        for c in touched {
+            for &nb in &mesh.neighbors[c as usize] {
+                if nb != NONE
+                    && let Some(d) = dirty.get_mut(self.component_of[nb as usize] as usize)
+                {
+                    *d = true;
+                }
+            }
+        }
+        for (component, dirty) in self.components.iter_mut().zip(dirty) {
+            component.clean = !dirty;
+            cells.apply_all(&mut component.cells);
+            for r in &mut component.regions {
                 cells.apply_all(&mut r.cells);
             }
         }
     }
 
-    /// The regions remembered for the component `cells` (sorted), if it did not change.
-    fn recall(&self, cells: &[u32], set: u32) -> Option<Vec<RawRegion>> {
-        let k = *self.component_of.get(*cells.first()? as usize)?;
-        let (size, raw) = self.components.get(k as usize)?;
-        let same = *size as usize == cells.len()
-            && cells.iter().all(|&c| self.component_of[c as usize] == k);
-        same.then(|| {
-            raw.iter()
-                .map(|r| RawRegion {
-                    set,
-                    cells: r.cells.clone(),
-                    ..*r
-                })
-                .collect()
-        })
+    /// The regions remembered for the component starting at cell `start`, if it is clean.
+    fn clean_at(&self, start: u32) -> Option<&Component> {
+        let k = *self.component_of.get(start as usize)?;
+        let component = self.components.get(k as usize)?;
+        (component.clean && component.cells.first() == Some(&start)).then_some(component)
     }
+
+    /// The regions remembered for the component `cells` (sorted), if it did not change.
+    fn recall(&self, cells: &[u32]) -> Option<&Component> {
+        let k = *self.component_of.get(*cells.first()? as usize)?;
+        let component = self.components.get(k as usize)?;
+        let same = component.cells.len() == cells.len()
+            && cells.iter().all(|&c| self.component_of[c as usize] == k);
+        same.then_some(component)
+    }
+}
+
+/// The regions of a remembered component, with set `set`.
+fn regions_with_set(component: &Component, set: u32) -> Vec<RawRegion> {
+    component
+        .regions
+        .iter()
+        .map(|r| RawRegion {
+            set,
+            cells: r.cells.clone(),
+            ..*r
+        })
+        .collect()
 }
 
 /// [`flood_regions`], taking over the unchanged components remembered in `memo` and
@@ -244,10 +345,9 @@ pub(crate) fn flood_regions_remembering(
     let mut label = vec![NONE; n];
     let mut next_label = 0u32;
     let mut out = Vec::new();
-    let mut remembered = memo.as_ref().map(|_| FloodMemo {
-        component_of: vec![NONE; n],
-        components: Vec::new(),
-    });
+    let remember = memo.is_some();
+    let mut component_of = if remember { vec![NONE; n] } else { Vec::new() };
+    let mut components: Vec<Component> = Vec::new();
     for start in 0..n as u32 {
         if label[start as usize] != NONE || set_of[start as usize] == NONE {
             continue;
@@ -255,23 +355,36 @@ pub(crate) fn flood_regions_remembering(
         let set = set_of[start as usize];
         let id = next_label;
         next_label += 1;
-        let cells = grow(mesh, start, &mut label, id, |c| set_of[c as usize] == set);
-        let recalled = memo.as_deref().and_then(|m| m.recall(&cells, set));
-        let regions = match recalled {
-            Some(regions) => regions,
-            None => component_regions(mesh, set, cells.clone(), &mut label, &mut next_label),
-        };
-        if let Some(r) = &mut remembered {
-            let k = r.components.len() as u32;
-            for &c in &cells {
-                r.component_of[c as usize] = k;
+        let clean = memo.as_deref().and_then(|m| m.clean_at(start));
+        let (cells, regions) = if let Some(component) = clean {
+            for &c in &component.cells {
+                label[c as usize] = id;
             }
-            r.components.push((cells.len() as u32, regions.clone()));
+            (component.cells.clone(), regions_with_set(component, set))
+        } else {
+            let cells = grow(mesh, start, &mut label, id, |c| set_of[c as usize] == set);
+            let regions = match memo.as_deref().and_then(|m| m.recall(&cells)) {
+                Some(component) => regions_with_set(component, set),
+                None => component_regions(mesh, set, cells.clone(), &mut label, &mut next_label),
+            };
+            (cells, regions)
+        };
+        if remember {
+            let k = components.len() as u32;
+            for &c in &cells {
+                component_of[c as usize] = k;
+            }
+            components.push(Component {
+                cells,
+                regions: regions.clone(),
+                clean: false,
+            });
         }
         out.extend(regions);
     }
-    if let (Some(m), Some(r)) = (memo, remembered) {
-        *m = r;
+    if let Some(m) = memo {
+        m.component_of = component_of;
+        m.components = components;
     }
     out
 }
