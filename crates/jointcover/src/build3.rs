@@ -14,11 +14,11 @@ use rayon::prelude::*;
 use smallvec::SmallVec;
 
 use crate::CoverError;
+use crate::assembly_memo::AssemblyMemo;
 use crate::build2::obstacle_infos;
 use crate::cover::{JointCover, Stats, assemble};
 use crate::mesh::{CellKind, CellMesh};
 use crate::numbering::Numbering;
-use crate::regions::FloodMemo;
 use crate::sample3::{estimated_samples, owners_of, sample};
 use crate::scene::{Containment, ObstacleId, Scene, Spatial};
 
@@ -42,7 +42,7 @@ pub(crate) struct Refined3 {
     /// The cover's points and cells as `mesh`'s vertices and tetrahedra (when kept).
     pub(crate) numbering: Option<Numbering>,
     /// The cover's flood, for the next one (filled when kept).
-    pub(crate) memo: FloodMemo,
+    pub(crate) memo: AssemblyMemo,
     pub(crate) mesh: DelaunayMesh3,
     pub(crate) owners: Vec<Vec<ObstacleId>>,
     pub(crate) features: Vec<Vec<[[f64; 3]; 2]>>,
@@ -87,7 +87,7 @@ pub(crate) fn refine_spatial(
     }
     clock.lap("conforming refinement");
     let (cell_mesh, numbering) = spatial_cells(spatial, &mesh, &owners, &mut clock, keep);
-    let mut memo = keep.then(FloodMemo::default);
+    let mut memo = keep.then(AssemblyMemo::default);
     let cover = assemble_spatial(
         scene,
         spatial,
@@ -178,7 +178,7 @@ pub(crate) fn assemble_spatial(
     rounds: usize,
     clock: crate::cover::PhaseClock,
     started: std::time::Instant,
-    memo: Option<&mut FloodMemo>,
+    memo: Option<&mut AssemblyMemo>,
 ) -> JointCover {
     let stats = Stats {
         seconds: 0.0,

@@ -5,12 +5,13 @@ use std::collections::BTreeMap;
 
 use num_bigint::BigInt;
 
+use crate::assembly_memo::AssemblyMemo;
+use crate::graph::edge_cycles;
 use crate::graph::{ObstacleGraph, RegionComplex};
 use crate::label::{RegionLabel, paper_label};
 use crate::mesh::{CellMesh, NONE};
 use crate::regions::{
-    FloodMemo, RawRegion, SetTable, absorb_fragments, cell_sets_remembering,
-    flood_regions_remembering,
+    RawRegion, SetTable, absorb_fragments, cell_sets_remembering, flood_regions_remembering,
 };
 use crate::scene::ObstacleId;
 
@@ -192,15 +193,15 @@ pub(crate) fn assemble(
     bounds: ([f64; 3], [f64; 3]),
     free_measure: f64,
     stats: Stats,
-    memo: Option<&mut FloodMemo>,
+    memo: Option<&mut AssemblyMemo>,
 ) -> JointCover {
     let mut stats = stats;
     let mut clock = PhaseClock::start();
     let mut table = SetTable::default();
     let mut memo = memo;
-    let set_of = cell_sets_remembering(&mesh, &mut table, memo.as_deref_mut());
+    let set_of = cell_sets_remembering(&mesh, &mut table, memo.as_mut().map(|m| &mut m.flood));
     clock.lap("adjacency sets");
-    let raw = flood_regions_remembering(&mesh, &set_of, memo);
+    let raw = flood_regions_remembering(&mesh, &set_of, memo.as_mut().map(|m| &mut m.flood));
     clock.lap("regions");
     let raw = if mesh.dim == 3 {
         let absorbed = absorb_fragments(&mesh, raw, &table.sets);
@@ -211,7 +212,19 @@ pub(crate) fn assemble(
     };
     let (regions, region_of) = order_regions(&mesh, &table, raw);
     clock.lap("labels");
-    let (portals, face_portal) = find_portals(&mesh, &region_of);
+    let remembered = memo
+        .as_deref_mut()
+        .and_then(|m| m.portals(&mesh, &region_of, regions.len()));
+    let (portals, face_portal, cycles) = match (remembered, memo.as_deref()) {
+        (Some(found), Some(m)) => {
+            let cycles = m.edge_cycles(&mesh, &region_of, &found);
+            (found.portals, found.face_portal, Some(cycles))
+        }
+        _ => {
+            let (portals, face_portal) = find_portals(&mesh, &region_of);
+            (portals, face_portal, None)
+        }
+    };
     clock.lap("portals");
     let mut regions = regions;
     for p in &portals {
@@ -220,7 +233,22 @@ pub(crate) fn assemble(
         }
     }
     mark_holes(&mut regions);
-    let complex = RegionComplex::build(&mesh, &region_of, &face_portal, &portals, regions.len());
+    let complex = match memo {
+        Some(m) => {
+            let cycles = cycles.unwrap_or_else(|| {
+                let faces = portals.iter().flat_map(|p| p.faces.iter().copied());
+                edge_cycles(&mesh, &region_of, &face_portal, &portals, faces)
+            });
+            let complex = RegionComplex::from_cycles(
+                &portals,
+                regions.len(),
+                cycles.iter().map(|(_, c)| c.clone()),
+            );
+            m.remember(cycles, &mesh);
+            complex
+        }
+        None => RegionComplex::build(&mesh, &region_of, &face_portal, &portals, regions.len()),
+    };
     clock.lap("region complex");
     let obstacle_graph = ObstacleGraph::from_sets(
         obstacles.iter().map(|o| o.id).collect(),
@@ -311,7 +339,9 @@ fn order_regions(
     let mut summaries: Vec<Summary> = raw
         .into_iter()
         .map(|r| {
-            let (measure, centroid) = measure_and_centroid(mesh, &r.cells);
+            let (measure, centroid) = r
+                .summary
+                .unwrap_or_else(|| measure_and_centroid(mesh, &r.cells));
             Summary {
                 raw: r,
                 measure,
@@ -482,7 +512,7 @@ pub(crate) fn make_portal(mesh: &CellMesh, regions: [u32; 2], faces: Vec<(u32, u
 /// on an obstacle surface or on the box does not join them: there the shared boundary is
 /// pinched by the obstacle, and one portal on both sides of it would let a loop around the
 /// obstacle cross it in and back out, cancelling (the 3D form of the 2D rule below).
-fn face_components(mesh: &CellMesh, faces: &[(u32, u8)]) -> Vec<Vec<(u32, u8)>> {
+pub(crate) fn face_components(mesh: &CellMesh, faces: &[(u32, u8)]) -> Vec<Vec<(u32, u8)>> {
     if mesh.dim == 2 {
         // Every 2D vertex is a boundary sample, on an obstacle: two edges meeting at a vertex
         // are separated there by that obstacle, so each edge is its own portal. (Joining them

@@ -51,41 +51,57 @@ impl RegionComplex {
         portals: &[Portal],
         region_count: usize,
     ) -> RegionComplex {
-        let edges = portals.iter().map(|p| p.regions).collect();
-        let mut cells = BTreeSet::new();
-        if mesh.dim == 3 {
-            // A loop of crossings around an edge crosses a portal face holding that edge, so
-            // only the edges of portal faces need their fans walked (each once, from a cell of
-            // such a face; the canonical form does not depend on where the walk starts).
-            let mut edges_of_portals: Vec<(u32, u32, u32)> = Vec::new();
-            for c in 0..mesh.cells.len() as u32 {
-                if region_of[c as usize] == NONE {
-                    continue;
-                }
-                for k in 0..4 {
-                    if face_portal[c as usize][k] == NONE {
-                        continue;
-                    }
-                    let (f, _) = mesh.face_array(c, k);
-                    for (i, j) in [(0, 1), (1, 2), (0, 2)] {
-                        edges_of_portals.push((f[i].min(f[j]), f[i].max(f[j]), c));
-                    }
-                }
-            }
-            edges_of_portals.sort_unstable();
-            edges_of_portals.dedup_by_key(|e| (e.0, e.1));
-            for (a, b, c) in edges_of_portals {
-                if let Some(cycle) = edge_cycle(mesh, region_of, face_portal, portals, c, a, b) {
-                    cells.insert(cycle);
-                }
-            }
-        }
+        let cycles = if mesh.dim == 3 {
+            let faces = portals.iter().flat_map(|p| p.faces.iter().copied());
+            edge_cycles(mesh, region_of, face_portal, portals, faces)
+        } else {
+            Vec::new()
+        };
+        RegionComplex::from_cycles(portals, region_count, cycles.into_iter().map(|(_, c)| c))
+    }
+
+    /// The complex of `portals` whose 2-cells are `cycles` (repeats allowed).
+    pub(crate) fn from_cycles(
+        portals: &[Portal],
+        region_count: usize,
+        cycles: impl IntoIterator<Item = Vec<Crossing>>,
+    ) -> RegionComplex {
+        let cells: BTreeSet<Vec<Crossing>> = cycles.into_iter().collect();
         RegionComplex {
             region_count,
-            edges,
+            edges: portals.iter().map(|p| p.regions).collect(),
             cells: cells.into_iter().collect(),
         }
     }
+}
+
+/// The loops of portal crossings around the edges of `faces` (3D; portal faces as (cell,
+/// face index)), by edge (its two points, smaller first), for the edges that have one. A loop
+/// of crossings around an edge crosses a portal face holding that edge, so only the edges of
+/// portal faces need their fans walked (each once, from a cell of such a face; the canonical
+/// form does not depend on where the walk starts).
+pub(crate) fn edge_cycles(
+    mesh: &CellMesh,
+    region_of: &[u32],
+    face_portal: &[[u32; 4]],
+    portals: &[Portal],
+    faces: impl Iterator<Item = (u32, u8)>,
+) -> Vec<([u32; 2], Vec<Crossing>)> {
+    let mut edges_of_faces: Vec<(u32, u32, u32)> = Vec::new();
+    for (c, k) in faces {
+        let (f, _) = mesh.face_array(c, k as usize);
+        for (i, j) in [(0, 1), (1, 2), (0, 2)] {
+            edges_of_faces.push((f[i].min(f[j]), f[i].max(f[j]), c));
+        }
+    }
+    edges_of_faces.sort_unstable();
+    edges_of_faces.dedup_by_key(|e| (e.0, e.1));
+    edges_of_faces
+        .into_iter()
+        .filter_map(|(a, b, c)| {
+            edge_cycle(mesh, region_of, face_portal, portals, c, a, b).map(|cycle| ([a, b], cycle))
+        })
+        .collect()
 }
 
 /// The canonical loop of portal crossings around edge `(a, b)` of cell `c`, if the fan of cells

@@ -22,6 +22,7 @@ use smallvec::SmallVec;
 
 use finer_triangulate::{DelaunayMesh3, Insertion3, NO_NEIGHBOR};
 
+use crate::assembly_memo::AssemblyMemo;
 use crate::build3::{
     Ball, Fix, MAX_ROUNDS, assemble_spatial, cell_kind, coordinate_order, fixes_of, refine_spatial,
     round_points,
@@ -31,7 +32,6 @@ use crate::incremental::UpdateError;
 use crate::mesh::{CellKind, CellMesh};
 use crate::numbering::Numbering;
 use crate::numbering3::SpatialEdit;
-use crate::regions::FloodMemo;
 use crate::sample3::{
     complete_owners, key, owner_tolerance, owners_of, sample_mesh, touching_crossings,
 };
@@ -120,7 +120,7 @@ pub struct IncrementalCover3 {
     /// The cover's points and cells as `mesh`'s vertices and tetrahedra.
     numbering: Numbering,
     /// The cover's flood (components and their regions).
-    memo: FloodMemo,
+    memo: AssemblyMemo,
     last: UpdateStats3,
     /// Set when an update failed part way: the kept state no longer matches `cover`, so the
     /// next update rebuilds.
@@ -603,7 +603,7 @@ impl IncrementalCover3 {
         //    whose mark can have changed (those that can hold a point inside a changed
         //    obstacle, before or after) marked again.
         let mut cell_mesh = std::mem::replace(&mut self.cover.mesh, CellMesh::empty(3));
-        let cells = self.numbering.update_spatial(
+        let (cells, points) = self.numbering.update_spatial(
             &mut cell_mesh,
             &SpatialEdit {
                 mesh: &self.mesh,
@@ -636,12 +636,18 @@ impl IncrementalCover3 {
             }
         }
         let cell_points = &cell_mesh.cells;
-        self.memo.renumber(&cell_mesh, &cells, |c| {
-            remarked.binary_search(&c).is_ok()
-                || cell_points[c as usize]
-                    .iter()
-                    .any(|&p| owners_changed[p as usize])
-        });
+        self.memo.renumber(
+            &cell_mesh,
+            &cells,
+            &points,
+            |c| {
+                remarked.binary_search(&c).is_ok()
+                    || cell_points[c as usize]
+                        .iter()
+                        .any(|&p| owners_changed[p as usize])
+            },
+            &mut self.cover,
+        );
         self.fixes = new_fixes;
         self.features = features;
         self.rounds = rounds;

@@ -22,6 +22,7 @@
 //!   removed obstacles, equal to a rebuild after every edit.
 #![deny(missing_docs)]
 
+mod assembly_memo;
 mod build2;
 mod build3;
 pub mod bundled;

@@ -43,14 +43,14 @@ struct NewCell {
 impl Numbering {
     /// Brings `mesh` up to date with an edit of its tetrahedralization, in canonical
     /// numbering: exactly the mesh `canonical_spatial` would give, the new cells' kinds from
-    /// `kind_of` (of their vertices' coordinates). Returns the cells' renumbering, whose
-    /// `inserted_at` are the new cells.
+    /// `kind_of` (of their vertices' coordinates). Returns the cells' and the points'
+    /// renumberings (their `inserted_at` are the new cells and points).
     pub(crate) fn update_spatial(
         &mut self,
         mesh: &mut CellMesh,
         e: &SpatialEdit<'_>,
         kind_of: impl Fn(&[[f64; 3]; 4]) -> CellKind + Sync,
-    ) -> Renumbering {
+    ) -> (Renumbering, Renumbering) {
         let old_points = mesh.points.len();
         let coordinates = e.mesh.points();
 
@@ -187,6 +187,6 @@ impl Numbering {
         cells.splice(&mut mesh.neighbors, new_neighbors, || [NONE; 4]);
         cells.splice(&mut mesh.kind, new_kinds, || CellKind::Free);
         self.link_new_cells(mesh, &cells, e.changed);
-        cells
+        (cells, points)
     }
 }

@@ -137,6 +137,8 @@ pub(crate) struct RawRegion {
     pub(crate) contractible: bool,
     /// How many of its cells came from absorbed sampling fragments (3D).
     pub(crate) absorbed: usize,
+    /// Its measure and centroid, when known already (from an earlier assembly).
+    pub(crate) summary: Option<(f64, [f64; 3])>,
 }
 
 /// Interned adjacency sets.
@@ -303,6 +305,17 @@ impl FloodMemo {
         }
     }
 
+    /// Notes the measure and centroid of the remembered regions that lack them.
+    pub(crate) fn summarize(&mut self, mesh: &CellMesh) {
+        for component in &mut self.components {
+            for r in &mut component.regions {
+                if r.summary.is_none() {
+                    r.summary = Some(crate::cover::measure_and_centroid(mesh, &r.cells));
+                }
+            }
+        }
+    }
+
     /// The regions remembered for the component starting at cell `start`, if it is clean.
     fn clean_at(&self, start: u32) -> Option<&Component> {
         let k = *self.component_of.get(start as usize)?;
@@ -406,6 +419,7 @@ fn component_regions(
             split: false,
             contractible: true,
             absorbed: 0,
+            summary: None,
         }]
     } else {
         split_until_contractible(mesh, set, cells, label, next_label)
@@ -525,6 +539,7 @@ fn split_until_contractible(
                 cells: part,
                 split: true,
                 absorbed: 0,
+                summary: None,
             });
             continue;
         }
@@ -855,6 +870,7 @@ pub(crate) fn absorb_fragments(
                 }
                 let t = target as usize;
                 raw[t].cells = union;
+                raw[t].summary = None;
                 raw[t].absorbed += absorbed;
                 raw[t].contractible = true;
                 raw[f].cells.clear();
@@ -935,6 +951,7 @@ fn merge_pieces(mesh: &impl Cells, label: &mut [u32], done: &mut Vec<RawRegion>)
             return;
         };
         done[j].cells = union;
+        done[j].summary = None;
         done.remove(i);
     }
 }
