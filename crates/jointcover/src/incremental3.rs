@@ -116,6 +116,8 @@ pub struct IncrementalCover3 {
     rounds: usize,
     /// Live points by position.
     points: HashMap<[u64; 3], PointInfo>,
+    /// `points` in a grid.
+    grid: PointGrid,
     cover: JointCover,
     /// The cover's points and cells as `mesh`'s vertices and tetrahedra.
     numbering: Numbering,
@@ -222,6 +224,7 @@ impl IncrementalCover3 {
             features: built.features,
             fixes: built.refinement.fixes,
             rounds: built.refinement.rounds,
+            grid: PointGrid::new(&points, spatial.bounds.min, spatial.bounds.max),
             points,
             cover: built.cover,
             numbering: built.numbering.unwrap_or_default(),
@@ -430,7 +433,7 @@ impl IncrementalCover3 {
         };
         let mut new_fixes: Vec<Vec<Fix>> = Vec::new();
         let mut rounds = 0;
-        let mut local = Local::new(&self.points, new_spatial, 4.0 * h);
+        let mut local = Local::new(4.0 * h);
         let mut finished = false;
         // (Round MAX_ROUNDS only asks: a rebuild that ran out of rounds is finished if its
         // last round's tetrahedra ask for nothing new.)
@@ -573,13 +576,16 @@ impl IncrementalCover3 {
         // Owners near the changed obstacles and of every changed point, again.
         self.owners.resize(self.mesh.points().len(), Vec::new());
         // (The old points near the change through the grid; every new point is a change.)
-        let mut near_keys: Vec<[u64; 3]> = local
+        let mut near_keys: Vec<[u64; 3]> = self
             .grid
-            .within(&owner_zone, u32::MAX)
+            .within(&owner_zone, |_| true)
             .into_iter()
             .copied()
             .chain(changed_keys.iter().copied())
             .collect();
+        for k in &changed_keys {
+            self.grid.set(k, self.points.get(k));
+        }
         near_keys.sort_unstable();
         near_keys.dedup();
         let mut near: Vec<&PointInfo> = near_keys
@@ -676,19 +682,15 @@ impl IncrementalCover3 {
     /// order; `exactly` keeps only those of round `round`.
     fn gather<'a>(
         &'a self,
-        local: &Local,
         next: &'a HashMap<[u64; 3], Option<PointInfo>>,
         reach: &Zone,
         round: u32,
         exactly: bool,
     ) -> Vec<&'a PointInfo> {
         let old: Vec<&[u64; 3]> = if exactly {
-            local
-                .by_round
-                .get(round as usize)
-                .map_or(Vec::new(), |list| list.iter().collect())
+            self.grid.within(reach, |r| r == round)
         } else {
-            local.grid.within(reach, round)
+            self.grid.within(reach, |r| r <= round)
         };
         let mut out: Vec<&PointInfo> = old
             .into_iter()
@@ -753,7 +755,7 @@ impl IncrementalCover3 {
         if local.mesh.is_some() && round > 0 {
             let reach = local.reach;
             let fresh: Vec<&PointInfo> = self
-                .gather(local, next, &reach, round, true)
+                .gather(next, &reach, round, true)
                 .into_iter()
                 .filter(|i| !local.present.contains(&key(&i.p)))
                 .collect();
@@ -773,7 +775,7 @@ impl IncrementalCover3 {
                     .all(|k| local.reach.lo[k] <= reach.lo[k] && local.reach.hi[k] >= reach.hi[k]);
             if !covered {
                 // (Re)build on the wider reach.
-                let all = self.gather(local, next, &reach, round, false);
+                let all = self.gather(next, &reach, round, false);
                 stats.local_points += all.len();
                 let pts: Vec<[f64; 3]> = all.iter().map(|i| i.p).collect();
                 lap(&mut stats.replay[0]);
@@ -781,6 +783,7 @@ impl IncrementalCover3 {
                 match built {
                     Ok(m) => {
                         local.mesh = Some(m);
+                        local.balls.clear();
                         local.reach = reach;
                         local.round_of = all.iter().map(|i| i.round).collect();
                         local.present = all.iter().map(|i| key(&i.p)).collect();
@@ -821,7 +824,16 @@ impl IncrementalCover3 {
                     reach.hi[k]
                 }
             });
-            let ball_of = |v: &[u32; 4]| Ball::around(&v.map(|i| pts[i as usize]));
+            let mut balls = std::mem::take(&mut local.balls);
+            balls.resize(mesh.id_bound() as usize, None);
+            let mut ball_of = |t: u32, v: &[u32; 4]| match balls[t as usize] {
+                Some((w, ball)) if w == *v => ball,
+                _ => {
+                    let ball = Ball::around(&v.map(|i| pts[i as usize]));
+                    balls[t as usize] = Some((*v, ball));
+                    ball
+                }
+            };
             let on_room_boundary = |f: [[f64; 3]; 3]| {
                 (0..3).any(|k| {
                     f.iter().all(|p| p[k] == bounds.min[k])
@@ -846,7 +858,7 @@ impl IncrementalCover3 {
             }
             if closed {
                 for (t, v) in mesh.tetrahedra() {
-                    let ball = ball_of(&v);
+                    let ball = ball_of(t, &v);
                     if !zone.meets(&ball) {
                         continue;
                     }
@@ -861,7 +873,7 @@ impl IncrementalCover3 {
                                 on_room_boundary(facet(&v, k).map(|i| pts[i as usize]))
                             } else {
                                 mesh.tetrahedron(n)
-                                    .is_some_and(|w| ball_of(&w).inside(&check_lo, &check_hi))
+                                    .is_some_and(|w| ball_of(n, &w).inside(&check_lo, &check_hi))
                             };
                             if !ok {
                                 closed = false;
@@ -877,6 +889,7 @@ impl IncrementalCover3 {
                     }
                 }
             }
+            local.balls = balls;
             lap(&mut stats.replay[2]);
             if !closed {
                 local.margin *= 2.0;
@@ -902,19 +915,20 @@ struct Local {
     owners: Vec<Vec<ObstacleId>>,
     /// Keys of the local vertices.
     present: HashSet<[u64; 3]>,
-    /// The old refinement points by their old round, and all old points by position.
-    by_round: Vec<Vec<[u64; 3]>>,
-    grid: PointGrid,
+    /// The circumscribed ball of each local tetrahedron id, with the vertices it was
+    /// computed for (checked on use: ids are reused as the mesh changes).
+    balls: Vec<Option<([u32; 4], Ball)>>,
 }
 
-/// The old points in buckets of a uniform grid over the room, for gathering those in a box.
+/// The live points in buckets of a uniform grid over the room, for gathering those in a box;
+/// kept up to date through updates.
+#[derive(Debug, Clone)]
 struct PointGrid {
     lo: [f64; 3],
     cell: f64,
     dims: [usize; 3],
-    /// Bucket `b` holds entries `start[b]..start[b + 1]`.
-    start: Vec<u32>,
-    entries: Vec<([f64; 3], u32, [u64; 3])>,
+    /// Each bucket's points: position, round and key.
+    buckets: Vec<Vec<([f64; 3], u32, [u64; 3])>>,
 }
 
 impl PointGrid {
@@ -930,23 +944,23 @@ impl PointGrid {
             lo,
             cell,
             dims,
-            start: vec![0; dims[0] * dims[1] * dims[2] + 1],
-            entries: Vec::new(),
+            buckets: vec![Vec::new(); dims[0] * dims[1] * dims[2]],
         };
-        let buckets: Vec<usize> = points.values().map(|i| grid.bucket(&i.p)).collect();
-        for &b in &buckets {
-            grid.start[b + 1] += 1;
-        }
-        for b in 1..grid.start.len() {
-            grid.start[b] += grid.start[b - 1];
-        }
-        let mut fill = grid.start.clone();
-        grid.entries = vec![([0.0; 3], 0, [0; 3]); points.len()];
-        for ((k, info), b) in points.iter().zip(buckets) {
-            grid.entries[fill[b] as usize] = (info.p, info.round, *k);
-            fill[b] += 1;
+        for (k, info) in points {
+            grid.set(k, Some(info));
         }
         grid
+    }
+
+    /// Records point `key`'s new record (`None`: gone).
+    fn set(&mut self, key: &[u64; 3], info: Option<&PointInfo>) {
+        let p = key.map(f64::from_bits);
+        let b = self.bucket(&p);
+        let bucket = &mut self.buckets[b];
+        bucket.retain(|e| e.2 != *key);
+        if let Some(info) = info {
+            bucket.push((info.p, info.round, *key));
+        }
     }
 
     fn index(&self, p: &[f64; 3]) -> [usize; 3] {
@@ -965,17 +979,18 @@ impl PointGrid {
         (i * self.dims[1] + j) * self.dims[2] + k
     }
 
-    /// Keys of the points of rounds up to `round` inside `zone`.
-    fn within(&self, zone: &Zone, round: u32) -> Vec<&[u64; 3]> {
+    /// Keys of the points inside `zone` whose round `rounds` accepts.
+    fn within(&self, zone: &Zone, rounds: impl Fn(u32) -> bool) -> Vec<&[u64; 3]> {
         let (a, b) = (self.index(&zone.lo), self.index(&zone.hi));
         let mut out = Vec::new();
         for i in a[0]..=b[0] {
             for j in a[1]..=b[1] {
                 let first = (i * self.dims[1] + j) * self.dims[2];
-                let (s, e) = (self.start[first + a[2]], self.start[first + b[2] + 1]);
-                for (p, r, k) in &self.entries[s as usize..e as usize] {
-                    if *r <= round && zone.contains(p) {
-                        out.push(k);
+                for bucket in &self.buckets[first + a[2]..=first + b[2]] {
+                    for (p, r, k) in bucket {
+                        if rounds(*r) && zone.contains(p) {
+                            out.push(k);
+                        }
                     }
                 }
             }
@@ -985,16 +1000,7 @@ impl PointGrid {
 }
 
 impl Local {
-    fn new(points: &HashMap<[u64; 3], PointInfo>, spatial: &Spatial, margin: f64) -> Self {
-        let mut by_round: Vec<Vec<[u64; 3]>> = Vec::new();
-        // (Round 0 is only ever gathered through the grid.)
-        for (k, info) in points.iter().filter(|(_, i)| i.round > 0) {
-            let r = info.round as usize;
-            if by_round.len() <= r {
-                by_round.resize(r + 1, Vec::new());
-            }
-            by_round[r].push(*k);
-        }
+    fn new(margin: f64) -> Self {
         Local {
             mesh: None,
             reach: Zone::empty(),
@@ -1002,8 +1008,7 @@ impl Local {
             round_of: Vec::new(),
             owners: Vec::new(),
             present: HashSet::new(),
-            by_round,
-            grid: PointGrid::new(points, spatial.bounds.min, spatial.bounds.max),
+            balls: Vec::new(),
         }
     }
 
