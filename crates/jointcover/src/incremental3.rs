@@ -927,9 +927,12 @@ struct PointGrid {
     lo: [f64; 3],
     cell: f64,
     dims: [usize; 3],
-    /// Each bucket's points: position, round and key.
-    buckets: Vec<Vec<([f64; 3], u32, [u64; 3])>>,
+    /// Each bucket's points.
+    buckets: Vec<Vec<GridEntry>>,
 }
+
+/// A point in a [`PointGrid`] bucket: position, round and key.
+type GridEntry = ([f64; 3], u32, [u64; 3]);
 
 impl PointGrid {
     fn new(points: &HashMap<[u64; 3], PointInfo>, lo: [f64; 3], hi: [f64; 3]) -> Self {
