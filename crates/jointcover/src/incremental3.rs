@@ -550,9 +550,15 @@ impl IncrementalCover3 {
             if info.is_none()
                 && let Some(old) = self.points.remove(k)
             {
-                self.mesh.remove(old.vertex).map_err(CoverError::from)?;
                 removed_vertices.push(old.vertex);
                 stats.points_removed += 1;
+            }
+        }
+        // At once (the samples of one surface share most of their stars); one by one if the
+        // batch is refused (several hull vertices over a flat hole).
+        if self.mesh.remove_all(&removed_vertices).is_err() {
+            for &v in &removed_vertices {
+                self.mesh.remove(v).map_err(CoverError::from)?;
             }
         }
         let changed_keys: Vec<[u64; 3]> = changes.iter().map(|(k, _)| *k).collect();

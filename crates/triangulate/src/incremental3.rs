@@ -167,6 +167,31 @@ impl DelaunayMesh3 {
         Ok(())
     }
 
+    /// Removes the vertices `vertices` at once (see [`remove`](Self::remove)): the hole their
+    /// stars leave together is filled in one step, which is much faster than removing them one
+    /// by one when their stars overlap (the samples of one surface). Repeats are ignored.
+    ///
+    /// # Errors
+    ///
+    /// As [`remove`](Self::remove), for the first vertex in the way; besides, several hull
+    /// vertices whose neighbours left lie in a plane cannot be removed at once (remove them one
+    /// by one). The mesh is unchanged after an error.
+    pub fn remove_all(&mut self, vertices: &[u32]) -> Result<(), Error> {
+        let mut list = vertices.to_vec();
+        list.sort_unstable();
+        list.dedup();
+        for &v in &list {
+            if self.representative.get(v as usize) != Some(&v) {
+                return Err(Error::NotAVertex { vertex: v });
+            }
+        }
+        self.mesh.remove_vertices(&list)?;
+        for &v in &list {
+            self.representative[v as usize] = NO_NEIGHBOR;
+        }
+        Ok(())
+    }
+
     /// All points: vertices and the duplicates given to [`new`](Self::new), by index.
     pub fn points(&self) -> &[[f64; 3]] {
         &self.mesh.pts

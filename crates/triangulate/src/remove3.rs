@@ -28,30 +28,66 @@ impl Mesh3 {
     /// would span no volume; [`Error::TooManySimplices`] if the mesh would outgrow its slots.
     /// The mesh is unchanged after an error.
     pub(crate) fn remove_vertex(&mut self, v: u32) -> Result<(), Error> {
-        let not_a_vertex = Error::NotAVertex { vertex: v };
-        let Some(&t0) = self.vt.get(v as usize) else {
-            return Err(not_a_vertex);
+        self.remove_vertices(&[v])
+    }
+
+    /// Removes the vertices `removed` (distinct) at once: the hole is the union of their
+    /// stars, and it is filled with the Delaunay tetrahedralization of the vertices left around
+    /// it, restricted to it (for the same reason as for one vertex: the new tetrahedra inside
+    /// the hole have their vertices among those and are Delaunay for them, and they tile the
+    /// hole). The vertex map must be maintained.
+    ///
+    /// # Errors
+    ///
+    /// As [`Mesh3::remove_vertex`] (naming the first vertex for a [`Error::CannotRemove`]);
+    /// several vertices on the hull whose neighbours left lie in a plane cannot be removed at
+    /// once. The mesh is unchanged after an error.
+    pub(crate) fn remove_vertices(&mut self, removed: &[u32]) -> Result<(), Error> {
+        let Some(&v) = removed.first() else {
+            return Ok(());
         };
-        if t0 == NONE || !self.is_alive(t0) || !self.tets[t0 as usize].v().contains(&v) {
-            return Err(not_a_vertex);
+        let mut sorted_removed = removed.to_vec();
+        sorted_removed.sort_unstable();
+        let is_removed = |x: u32| sorted_removed.binary_search(&x).is_ok();
+        // The hole: the tetrahedra holding a removed vertex (each vertex's star, walked across
+        // the facets that hold it); its boundary facets, each seen from outside its hole
+        // tetrahedron, with the packed tetrahedron beyond it.
+        let mut star: Vec<u32> = Vec::new();
+        let mut in_hole: std::collections::HashSet<u32> = std::collections::HashSet::new();
+        for &w in removed {
+            let not_a_vertex = Error::NotAVertex { vertex: w };
+            let Some(&t0) = self.vt.get(w as usize) else {
+                return Err(not_a_vertex);
+            };
+            if t0 == NONE || !self.is_alive(t0) || !self.tets[t0 as usize].v().contains(&w) {
+                return Err(not_a_vertex);
+            }
+            // w's star, walked across the facets that hold w.
+            let mut ring = vec![t0];
+            let mut i = 0;
+            while let Some(&t) = ring.get(i) {
+                i += 1;
+                let tv = self.tets[t as usize].v();
+                let n = self.tets[t as usize].n();
+                for k in 0..4 {
+                    let u = n[k] >> 2;
+                    if tv[k] != w && !ring.contains(&u) {
+                        ring.push(u);
+                    }
+                }
+            }
+            in_hole.extend(ring.iter().copied());
+            star.extend(ring);
         }
-        // The star of v, and its link facets (the facets opposite v), each seen from outside
-        // its star tetrahedron, with the packed tetrahedron beyond it.
-        let mut star = vec![t0];
+        star.sort_unstable();
+        star.dedup();
         let mut link_keys: Vec<([u32; 3], u32)> = Vec::new();
-        let mut i = 0;
-        while let Some(&t) = star.get(i) {
-            i += 1;
+        for &t in &star {
             let tv = self.tets[t as usize].v();
             let n = self.tets[t as usize].n();
             for k in 0..4 {
-                if tv[k] == v {
+                if !in_hole.contains(&(n[k] >> 2)) {
                     link_keys.push((canonical_triangle(FACET_OUT[k].map(|x| tv[x])), n[k]));
-                    continue;
-                }
-                let u = n[k] >> 2;
-                if !star.contains(&u) {
-                    star.push(u);
                 }
             }
         }
@@ -60,7 +96,7 @@ impl Mesh3 {
         let mut around: Vec<u32> = star
             .iter()
             .flat_map(|&t| self.tets[t as usize].v())
-            .filter(|&x| x != v && x != GHOST)
+            .filter(|&x| !is_removed(x) && x != GHOST)
             .collect();
         around.sort_unstable();
         around.dedup();
@@ -75,11 +111,19 @@ impl Mesh3 {
                         around[small.order[s as usize] as usize]
                     }
                 };
-                flood_inside(&small.mesh, big, &link_keys)
-                    .ok_or(cannot("its link is not closed in the link's triangulation"))?
+                if link_keys.is_empty() {
+                    // The hole is the whole mesh: the points left make all of it.
+                    (0..small.mesh.slots() as u32)
+                        .filter(|&t| small.mesh.is_alive(t))
+                        .map(|t| small.mesh.tets[t as usize].v().map(&big))
+                        .collect()
+                } else {
+                    flood_inside(&small.mesh, big, &link_keys)
+                        .ok_or(cannot("its link is not closed in the link's triangulation"))?
+                }
             }
             // A hull vertex over a flat disc of link facets: the disc becomes hull.
-            Err(_) if on_hull => link_keys
+            Err(_) if on_hull && removed.len() == 1 => link_keys
                 .iter()
                 .filter(|(f, _)| !f.contains(&GHOST))
                 .map(|&([a, b, c], _)| [a, c, b, GHOST])
@@ -153,7 +197,9 @@ impl Mesh3 {
                 }
             }
         }
-        self.vt[v as usize] = NONE;
+        for &w in removed {
+            self.vt[w as usize] = NONE;
+        }
         if let Some(&t) = self.created.iter().find(|&&t| !self.is_ghost(t)) {
             self.set_last(t);
         }

@@ -364,3 +364,70 @@ proptest! {
         check_edit_record(&float_points, &extra)?;
     }
 }
+
+/// Removes the vertices of `DelaunayMesh3::new(points)` picked by `pick` at once, checking
+/// that the mesh is then valid and equals `delaunay_3d` of the points left. A batch may be
+/// refused only as `CannotRemove`, leaving the mesh as it was; `must` says it may not.
+#[allow(clippy::unwrap_used)]
+fn check_batch_removal(
+    points: &[[f64; 3]],
+    pick: &[bool],
+    must: bool,
+) -> Result<bool, TestCaseError> {
+    let Ok(mut m) = DelaunayMesh3::new(points) else {
+        return Ok(false);
+    };
+    let chosen: Vec<u32> = (0..points.len() as u32)
+        .filter(|&i| m.representative(i) == i && pick.get(i as usize) == Some(&true))
+        .collect();
+    let left: Vec<[f64; 3]> = (0..points.len() as u32)
+        .filter(|&i| m.representative(i) == i && !chosen.contains(&i))
+        .map(|i| points[i as usize])
+        .collect();
+    if chosen.is_empty() || left.len() < 4 || all_coplanar(&left) {
+        return Ok(false);
+    }
+    let before = tetra_set(&m.to_triangulation());
+    match m.remove_all(&chosen) {
+        Ok(()) => {
+            let t = m.to_triangulation();
+            t.validate()
+                .map_err(|e| TestCaseError::fail(format!("after removing {chosen:?}: {e}")))?;
+            let fresh = delaunay_3d(&left).map_err(|e| TestCaseError::fail(e.to_string()))?;
+            prop_assert_eq!(
+                tetra_set(&t),
+                tetra_set(&fresh),
+                "after removing {:?}",
+                chosen
+            );
+            for &v in &chosen {
+                prop_assert!(m.vertex_tetrahedron(v).is_none());
+            }
+            Ok(true)
+        }
+        Err(Error::CannotRemove { .. }) if !must => {
+            prop_assert_eq!(tetra_set(&m.to_triangulation()), before);
+            Ok(false)
+        }
+        Err(e) => Err(TestCaseError::fail(format!("remove {chosen:?}: {e}"))),
+    }
+}
+
+proptest! {
+    #![proptest_config(cases(48))]
+
+    /// `DelaunayMesh3::remove_all` leaves the Delaunay tetrahedralization of the points left:
+    /// always in general position, and on degenerate lattices and cube surfaces unless it
+    /// refuses (and then changes nothing).
+    #[test]
+    fn removing_many_at_once_leaves_the_delaunay_tetrahedralization_of_the_rest(
+        lattice_points in lattice(24),
+        float_points in floats(40),
+        surface_points in cube_surface(30),
+        pick in prop::collection::vec(any::<bool>(), 40),
+    ) {
+        check_batch_removal(&float_points, &pick, true)?;
+        check_batch_removal(&lattice_points, &pick, false)?;
+        check_batch_removal(&surface_points, &pick, false)?;
+    }
+}
