@@ -60,27 +60,17 @@ pub(crate) struct RememberedPortals {
 impl AssemblyMemo {
     /// Follows an edit of `mesh` (already edited) from the cover `old` assembled before it
     /// (whose regions and portals it takes): `cells` and `points` renumber the old cells and
-    /// points, and `changed(c)` says whether kept cell `c` (new number) may have changed its
+    /// points, and `changed` are the kept cells (new numbers) that may have changed their
     /// adjacency set or kind.
     pub(crate) fn renumber(
         &mut self,
         mesh: &CellMesh,
         cells: &Renumbering,
         points: &Renumbering,
-        changed: impl Fn(u32) -> bool,
+        changed: &[u32],
         old: &mut JointCover,
     ) {
-        let mut changed_cell = vec![false; mesh.cells.len()];
-        for &c in &cells.inserted_at {
-            changed_cell[c as usize] = true;
-        }
-        for (c, x) in changed_cell.iter_mut().enumerate() {
-            if !*x && changed(c as u32) {
-                *x = true;
-            }
-        }
-        self.flood
-            .renumber(mesh, cells, |c| changed_cell[c as usize]);
+        self.flood.renumber(mesh, cells, changed);
         if !self.ready {
             return;
         }
@@ -93,11 +83,9 @@ impl AssemblyMemo {
             vec![true; points.inserted_at.len()],
             || true,
         );
-        for (c, &x) in changed_cell.iter().enumerate() {
-            if x {
-                for &p in &mesh.cells[c] {
-                    self.dirty_point[p as usize] = true;
-                }
+        for &c in cells.inserted_at.iter().chain(changed) {
+            for &p in &mesh.cells[c as usize] {
+                self.dirty_point[p as usize] = true;
             }
         }
         cells.splice(

@@ -13,8 +13,10 @@
 //! enlarged until the balls of those tetrahedra and of their neighbours lie inside it (then
 //! the local ones are exactly the global ones), and asked again. The new final point set is
 //! then exactly a rebuild's; the kept tetrahedralization loses the points that went and gains
-//! the new ones, and the cover is assembled from it in the canonical numbering, so the result
-//! equals a rebuild's cover (region assembly itself still runs on the whole mesh).
+//! the new ones (removed all at once), the cover's mesh follows in the canonical numbering by a
+//! merge (`crate::numbering3`), and the assembly takes over the components, regions, portals
+//! and 2-cells the edit cannot have changed (`crate::assembly_memo`), so the result equals a
+//! rebuild's cover.
 
 use std::collections::{BTreeMap, HashMap, HashSet};
 
@@ -628,9 +630,23 @@ impl IncrementalCover3 {
             |corners| cell_kind(new_spatial, corners),
         );
         clock.lap("canonical numbering");
+        // The kept cells that can meet the changed obstacles (all of them after additions and
+        // removals, which renumber obstacle ids).
+        // (A point whose owners were found again off the zone, a changed record far away,
+        // makes it all of them too.)
+        let off_zone = owner_changed
+            .iter()
+            .any(|&v| !owner_zone.contains(&self.mesh.points()[v as usize]));
+        let near = if renumbered || off_zone {
+            None
+        } else {
+            cells_meeting(&cell_mesh, &cells.inserted_at, &owner_zone)
+        };
+        let near = near.unwrap_or_else(|| (0..cell_mesh.cells.len() as u32).collect());
         let remarked = mark_again(
             &mut cell_mesh,
             &cells.inserted_at,
+            &near,
             &owner_zone,
             new_spatial,
             |o| {
@@ -639,7 +655,8 @@ impl IncrementalCover3 {
         );
         clock.lap("obstacle cells");
         // Kept cells whose adjacency set or kind may have changed: those with a vertex whose
-        // owners were found again, and those whose mark changed.
+        // owners were found again (all near the change, or all after a renumbering), and those
+        // whose mark changed.
         let mut owners_changed = vec![false; cell_mesh.points.len()];
         for &v in &owner_changed {
             let p = self.numbering.point_of_vertex[v as usize];
@@ -647,28 +664,31 @@ impl IncrementalCover3 {
                 owners_changed[p as usize] = true;
             }
         }
-        let cell_points = &cell_mesh.cells;
-        self.memo.renumber(
-            &cell_mesh,
-            &cells,
-            &points,
-            |c| {
-                remarked.binary_search(&c).is_ok()
-                    || cell_points[c as usize]
-                        .iter()
-                        .any(|&p| owners_changed[p as usize])
-            },
-            &mut self.cover,
-        );
+        let changed_cells: Vec<u32> = near
+            .iter()
+            .copied()
+            .filter(|&c| {
+                cells.inserted_at.binary_search(&c).is_err()
+                    && (remarked.binary_search(&c).is_ok()
+                        || cell_mesh.cells[c as usize]
+                            .iter()
+                            .any(|&p| owners_changed[p as usize]))
+            })
+            .collect();
+        self.memo
+            .renumber(&cell_mesh, &cells, &points, &changed_cells, &mut self.cover);
+        clock.lap("assembly memo");
         self.fixes = new_fixes;
         self.features = features;
         self.rounds = rounds;
         self.scene = edited.clone();
+        drop(local);
+        clock.lap("scene copy");
         let Geometry::Spatial(spatial) = &self.scene.geometry else {
             return Err(UpdateError::NotSpatial);
         };
         let before = clock.phases.clone();
-        self.cover = assemble_spatial(
+        let cover = assemble_spatial(
             &self.scene,
             spatial,
             h,
@@ -678,8 +698,12 @@ impl IncrementalCover3 {
             started,
             Some(&mut self.memo),
         );
+        let mut after = PhaseClock::start();
+        drop(std::mem::replace(&mut self.cover, cover));
+        after.lap("old cover dropped");
         stats.phases = before;
         stats.phases.extend(self.cover.stats.phases.iter().cloned());
+        stats.phases.extend(after.phases);
         self.last = stats;
         Ok(())
     }
@@ -956,7 +980,8 @@ impl PointGrid {
             buckets: vec![Vec::new(); dims[0] * dims[1] * dims[2]],
         };
         for (k, info) in points {
-            grid.set(k, Some(info));
+            let b = grid.bucket(&info.p);
+            grid.buckets[b].push((info.p, info.round, *k));
         }
         grid
     }
@@ -1085,45 +1110,84 @@ fn renumber(
 }
 
 /// Whether two obstacle meshes are the same.
-/// Marks again the kept cells (not in `new_cells`, sorted) of `mesh` whose box meets `zone`,
-/// and gives every obstacle mark its new id (`new_id`; ids of removed obstacles cannot be
-/// marks outside the zone). Returns the kept cells whose mark changed from free to obstacle
-/// or back, ascending.
+/// The cells of `mesh` whose box meets `zone`, ascending, found by flooding across faces from
+/// the cells of `seeds` whose box meets it (the cells that meet a box are face-connected, and
+/// their boxes meet it); `None` if no seed's box meets it.
+fn cells_meeting(mesh: &CellMesh, seeds: &[u32], zone: &Zone) -> Option<Vec<u32>> {
+    let meets = |c: u32| box_meets(mesh, c, zone);
+    let mut seen = vec![false; mesh.cells.len()];
+    let mut stack: Vec<u32> = seeds.iter().copied().filter(|&c| meets(c)).collect();
+    if stack.is_empty() {
+        return None;
+    }
+    for &c in &stack {
+        seen[c as usize] = true;
+    }
+    let mut out = Vec::new();
+    while let Some(c) = stack.pop() {
+        out.push(c);
+        for &nb in &mesh.neighbors[c as usize] {
+            if nb != crate::mesh::NONE && !seen[nb as usize] && meets(nb) {
+                seen[nb as usize] = true;
+                stack.push(nb);
+            }
+        }
+    }
+    out.sort_unstable();
+    Some(out)
+}
+
+/// Whether the box of cell `c` meets `zone`.
+fn box_meets(mesh: &CellMesh, c: u32, zone: &Zone) -> bool {
+    let corners = mesh.cells[c as usize].map(|v| mesh.points[v as usize]);
+    (0..3).all(|k| {
+        let lo = corners.iter().map(|p| p[k]).fold(f64::INFINITY, f64::min);
+        let hi = corners
+            .iter()
+            .map(|p| p[k])
+            .fold(f64::NEG_INFINITY, f64::max);
+        lo <= zone.hi[k] && hi >= zone.lo[k]
+    })
+}
+
+/// Marks again the kept cells among `candidates` (ascending; new cells, in `new_cells`, are
+/// skipped) whose box meets `zone`, and gives their obstacle marks their new ids (`new_id`;
+/// every cell must be a candidate when ids change). Returns the kept cells whose mark changed
+/// from free to obstacle or back, ascending.
 fn mark_again(
     mesh: &mut CellMesh,
     new_cells: &[u32],
+    candidates: &[u32],
     zone: &Zone,
     spatial: &Spatial,
     new_id: impl Fn(ObstacleId) -> Option<ObstacleId> + Sync,
 ) -> Vec<u32> {
     use rayon::prelude::*;
-    let points = &mesh.points;
-    let cells = &mesh.cells;
-    mesh.kind
-        .par_iter_mut()
-        .enumerate()
-        .filter_map(|(c, kind)| {
-            if new_cells.binary_search(&(c as u32)).is_ok() {
-                return None;
-            }
-            let was_free = *kind == CellKind::Free;
-            let corners = cells[c].map(|v| points[v as usize]);
-            let meets = (0..3).all(|k| {
-                let lo = corners.iter().map(|p| p[k]).fold(f64::INFINITY, f64::min);
-                let hi = corners
-                    .iter()
-                    .map(|p| p[k])
-                    .fold(f64::NEG_INFINITY, f64::max);
-                lo <= zone.hi[k] && hi >= zone.lo[k]
-            });
-            if meets {
-                *kind = cell_kind(spatial, &corners);
-            } else if let CellKind::Obstacle(o) = *kind {
-                *kind = new_id(o).map_or(CellKind::Free, CellKind::Obstacle);
-            }
-            (was_free != (*kind == CellKind::Free)).then_some(c as u32)
+    let marks: Vec<(u32, CellKind)> = candidates
+        .par_iter()
+        .filter(|&&c| new_cells.binary_search(&c).is_err())
+        .map(|&c| {
+            let kind = mesh.kind[c as usize];
+            let now = if box_meets(mesh, c, zone) {
+                let corners = mesh.cells[c as usize].map(|v| mesh.points[v as usize]);
+                cell_kind(spatial, &corners)
+            } else if let CellKind::Obstacle(o) = kind {
+                new_id(o).map_or(CellKind::Free, CellKind::Obstacle)
+            } else {
+                kind
+            };
+            (c, now)
         })
-        .collect()
+        .collect();
+    let mut flipped = Vec::new();
+    for (c, now) in marks {
+        let kind = &mut mesh.kind[c as usize];
+        if (*kind == CellKind::Free) != (now == CellKind::Free) {
+            flipped.push(c);
+        }
+        *kind = now;
+    }
+    flipped
 }
 
 fn same_mesh(a: &Mesh, b: &Mesh) -> bool {

@@ -257,15 +257,10 @@ const UNKNOWN: u32 = NONE - 1;
 
 impl FloodMemo {
     /// Follows an edit of `mesh` (already edited): `cells` renumbers the old cells (its
-    /// `inserted_at` are the new ones), and `changed(c)` says whether kept cell `c` (new
-    /// number) may have changed its adjacency set or kind. Components holding a changed
-    /// cell or next to a new or changed one are flooded again.
-    pub(crate) fn renumber(
-        &mut self,
-        mesh: &CellMesh,
-        cells: &Renumbering,
-        changed: impl Fn(u32) -> bool,
-    ) {
+    /// `inserted_at` are the new ones), and `changed` are the kept cells (new numbers) that
+    /// may have changed their adjacency set or kind. Components holding a changed cell or
+    /// next to a new or changed one are flooded again.
+    pub(crate) fn renumber(&mut self, mesh: &CellMesh, cells: &Renumbering, changed: &[u32]) {
         let mut dirty = vec![false; self.components.len()];
         for o in cells.old_changed() {
             let k = self.component_of.get(o).copied().unwrap_or(NONE);
@@ -277,8 +272,9 @@ impl FloodMemo {
         cells.splice(&mut self.component_of, vec![NONE; fresh], || NONE);
         cells.splice(&mut self.set_of, vec![UNKNOWN; fresh], || UNKNOWN);
         let mut touched: Vec<u32> = cells.inserted_at.clone();
-        for c in 0..self.set_of.len() {
-            if self.set_of[c] != UNKNOWN && changed(c as u32) {
+        for &c in changed {
+            let c = c as usize;
+            if self.set_of.get(c).is_some_and(|&s| s != UNKNOWN) {
                 if let Some(d) = dirty.get_mut(self.component_of[c] as usize) {
                     *d = true;
                 }
