@@ -199,9 +199,12 @@ pub(crate) fn assemble(
     let mut clock = PhaseClock::start();
     let mut table = SetTable::default();
     let mut memo = memo;
-    let set_of = cell_sets_remembering(&mesh, &mut table, memo.as_mut().map(|m| &mut m.flood));
+    let set_of = cell_sets_remembering(&mesh, &mut table, memo.as_deref().map(|m| &m.flood));
     clock.lap("adjacency sets");
     let raw = flood_regions_remembering(&mesh, &set_of, memo.as_mut().map(|m| &mut m.flood));
+    if let Some(m) = memo.as_mut() {
+        m.flood.remember_sets(set_of, table.sets.clone());
+    }
     clock.lap("regions");
     let raw = if mesh.dim == 3 {
         let absorbed = absorb_fragments(&mesh, raw, &table.sets);

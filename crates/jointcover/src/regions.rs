@@ -163,20 +163,16 @@ impl SetTable {
 }
 
 /// [`cell_sets`], taking the sets of the cells that did not change from `memo` (interned in
-/// the same order, so the ids are those [`cell_sets`] gives), and remembering them there.
+/// the same order, so the ids are those [`cell_sets`] gives; see
+/// [`FloodMemo::remember_sets`]).
 pub(crate) fn cell_sets_remembering(
     mesh: &CellMesh,
     table: &mut SetTable,
-    memo: Option<&mut FloodMemo>,
+    memo: Option<&FloodMemo>,
 ) -> Vec<u32> {
-    let Some(memo) = memo else {
+    let Some(memo) = memo.filter(|m| m.set_of.len() == mesh.cells.len()) else {
         return cell_sets(mesh, table);
     };
-    if memo.set_of.len() != mesh.cells.len() {
-        memo.set_of = cell_sets(mesh, table);
-        memo.sets = table.sets.clone();
-        return memo.set_of.clone();
-    }
     let mut buffer = Vec::new();
     let mut new_id = vec![NONE; memo.sets.len()];
     let set_of: Vec<u32> = (0..mesh.cells.len() as u32)
@@ -199,8 +195,6 @@ pub(crate) fn cell_sets_remembering(
             }
         })
         .collect();
-    memo.set_of = set_of.clone();
-    memo.sets = table.sets.clone();
     set_of
 }
 
@@ -245,7 +239,7 @@ pub(crate) struct FloodMemo {
 
 /// A component of a flood: its cells (sorted), its regions, and whether it is known to be
 /// the same since (no cell of it or next to it changed).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 struct Component {
     cells: Vec<u32>,
     regions: Vec<RawRegion>,
@@ -292,13 +286,23 @@ impl FloodMemo {
                 }
             }
         }
-        for (component, dirty) in self.components.iter_mut().zip(dirty) {
-            component.clean = !dirty;
-            cells.apply_all(&mut component.cells);
-            for r in &mut component.regions {
-                cells.apply_all(&mut r.cells);
-            }
-        }
+        use rayon::prelude::*;
+        self.components
+            .par_iter_mut()
+            .zip(dirty)
+            .for_each(|(component, dirty)| {
+                component.clean = !dirty;
+                cells.apply_all(&mut component.cells);
+                for r in &mut component.regions {
+                    cells.apply_all(&mut r.cells);
+                }
+            });
+    }
+
+    /// Remembers the cells' adjacency sets (`set_of`, ids into `sets`).
+    pub(crate) fn remember_sets(&mut self, set_of: Vec<u32>, sets: Vec<Vec<ObstacleId>>) {
+        self.set_of = set_of;
+        self.sets = sets;
     }
 
     /// Notes the measure and centroid of the remembered regions that lack them.
@@ -313,10 +317,11 @@ impl FloodMemo {
     }
 
     /// The regions remembered for the component starting at cell `start`, if it is clean.
-    fn clean_at(&self, start: u32) -> Option<&Component> {
+    fn clean_at(&mut self, start: u32) -> Option<Component> {
         let k = *self.component_of.get(start as usize)?;
-        let component = self.components.get(k as usize)?;
-        (component.clean && component.cells.first() == Some(&start)).then_some(component)
+        let component = self.components.get_mut(k as usize)?;
+        (component.clean && component.cells.first() == Some(&start))
+            .then(|| std::mem::take(component))
     }
 
     /// The regions remembered for the component `cells` (sorted), if it did not change.
@@ -342,12 +347,20 @@ fn regions_with_set(component: &Component, set: u32) -> Vec<RawRegion> {
         .collect()
 }
 
+/// A remembered component's regions given set `set`, moved out.
+fn with_set(regions: Vec<RawRegion>, set: u32) -> Vec<RawRegion> {
+    regions
+        .into_iter()
+        .map(|r| RawRegion { set, ..r })
+        .collect()
+}
+
 /// [`flood_regions`], taking over the unchanged components remembered in `memo` and
 /// remembering this flood's components there.
 pub(crate) fn flood_regions_remembering(
     mesh: &impl Cells,
     set_of: &[u32],
-    memo: Option<&mut FloodMemo>,
+    mut memo: Option<&mut FloodMemo>,
 ) -> Vec<RawRegion> {
     let n = mesh.count();
     // label[c]: the part cell c currently belongs to (NONE: obstacle or not yet reached).
@@ -364,12 +377,12 @@ pub(crate) fn flood_regions_remembering(
         let set = set_of[start as usize];
         let id = next_label;
         next_label += 1;
-        let clean = memo.as_deref().and_then(|m| m.clean_at(start));
+        let clean = memo.as_deref_mut().and_then(|m| m.clean_at(start));
         let (cells, regions) = if let Some(component) = clean {
             for &c in &component.cells {
                 label[c as usize] = id;
             }
-            (component.cells.clone(), regions_with_set(component, set))
+            (component.cells, with_set(component.regions, set))
         } else {
             let cells = grow(mesh, start, &mut label, id, |c| set_of[c as usize] == set);
             let regions = match memo.as_deref().and_then(|m| m.recall(&cells)) {
