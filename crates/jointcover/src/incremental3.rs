@@ -349,9 +349,12 @@ impl IncrementalCover3 {
         // 2. The new samples: the changed obstacles' old samples go, their new ones come.
         //    `next` holds every point whose record differs from the old one (`None`: gone).
         let mut next: HashMap<[u64; 3], Option<PointInfo>> = HashMap::new();
+        // (The changed obstacles' old samples lie on them, inside the zone's grid buckets.)
         let mut touched: Vec<[u64; 3]> = self
-            .points
-            .iter()
+            .grid
+            .within(&owner_zone, |_| true)
+            .into_iter()
+            .filter_map(|k| Some((k, self.points.get(k)?)))
             .filter(|(_, info)| {
                 info.origins
                     .iter()
