@@ -4,7 +4,8 @@
 //!
 //! * Flooding ([`FloodMemo`]): components with no changed cell in or next to them, and their
 //!   regions, are taken over.
-//! * Portals: the faces between two regions whose cell sets did not change are the same faces;
+//! * Portals: the faces between two regions whose cells (and adjacency sets, which order
+//!   them) did not change are the same faces;
 //!   their portals (the components of those faces joined across free edges) are the same
 //!   unless a face has a *dirty* point — a vertex of a new cell or of a kept cell whose
 //!   adjacency set or mark changed — since only cells around a face's edges decide whether
@@ -21,11 +22,12 @@
 
 use crate::canonical::Renumbering;
 use crate::cover::{
-    JointCover, Portal, PortalId, RegionId, face_components, make_portal, portal_order,
+    JointCover, Portal, PortalId, Region, RegionId, face_components, make_portal, portal_order,
 };
 use crate::graph::{Crossing, edge_cycles};
 use crate::mesh::{CellMesh, NONE};
 use crate::regions::FloodMemo;
+use crate::scene::ObstacleId;
 
 /// What the last assembly of a cover leaves for the next one (see the module documentation).
 #[derive(Debug, Clone, Default)]
@@ -36,8 +38,9 @@ pub(crate) struct AssemblyMemo {
     ready: bool,
     /// The old region of each cell ([`NONE`]: obstacle cell or new cell).
     region_of: Vec<u32>,
-    /// The old regions' cell counts.
+    /// The old regions' cell counts and adjacency sets.
     region_cells: Vec<usize>,
+    region_sets: Vec<Vec<ObstacleId>>,
     /// The old portals (faces renumbered; faces of removed cells are [`NONE`]).
     portals: Vec<Portal>,
     /// The old portal of each face (renumbered; [`NONE`] on new cells).
@@ -76,6 +79,11 @@ impl AssemblyMemo {
         }
         self.region_of = std::mem::take(&mut old.region_of);
         self.region_cells = old.regions.iter().map(|r| r.cells).collect();
+        self.region_sets = old
+            .regions
+            .iter_mut()
+            .map(|r| std::mem::take(&mut r.label.obstacles))
+            .collect();
         self.portals = std::mem::take(&mut old.portals);
         self.face_portal = std::mem::take(&mut old.face_portal);
         points.splice(
@@ -110,17 +118,19 @@ impl AssemblyMemo {
         });
     }
 
-    /// The portals of a mesh whose regions are `region_of` (`region_count` of them).
+    /// The portals of a mesh whose regions are `regions`, with `region_of` its cells'.
     pub(crate) fn portals(
         &mut self,
         mesh: &CellMesh,
         region_of: &[u32],
-        region_count: usize,
+        regions: &[Region],
     ) -> Option<RememberedPortals> {
+        let region_count = regions.len();
         if !self.ready || self.region_of.len() != mesh.cells.len() {
             return None;
         }
-        // New regions whose cells are exactly an old region's: new -> old, and back.
+        // New regions whose cells and set are exactly an old region's (so their order among
+        // themselves is kept): new -> old, and back.
         const MIXED: u32 = NONE - 1;
         let mut old_of = vec![NONE; region_count];
         let mut count = vec![0usize; region_count];
@@ -139,7 +149,11 @@ impl AssemblyMemo {
         }
         let mut new_of = vec![NONE; self.region_cells.len()];
         for (r, o) in old_of.iter_mut().enumerate() {
-            if *o == NONE || *o == MIXED || self.region_cells.get(*o as usize) != Some(&count[r]) {
+            if *o == NONE
+                || *o == MIXED
+                || self.region_cells.get(*o as usize) != Some(&count[r])
+                || self.region_sets.get(*o as usize) != Some(&regions[r].label.obstacles)
+            {
                 *o = NONE;
             } else {
                 new_of[*o as usize] = r as u32;
@@ -303,6 +317,7 @@ impl AssemblyMemo {
         self.ready = true;
         self.region_of = Vec::new();
         self.region_cells = Vec::new();
+        self.region_sets = Vec::new();
         self.portals = Vec::new();
         self.face_portal = Vec::new();
         self.edge_cycles = edge_cycles;

@@ -217,7 +217,7 @@ pub(crate) fn assemble(
     clock.lap("labels");
     let remembered = memo
         .as_deref_mut()
-        .and_then(|m| m.portals(&mesh, &region_of, regions.len()));
+        .and_then(|m| m.portals(&mesh, &region_of, &regions));
     let (portals, face_portal, cycles) = match (remembered, memo.as_deref()) {
         (Some(found), Some(m)) => {
             let cycles = m.edge_cycles(&mesh, &region_of, &found);

@@ -1109,17 +1109,24 @@ fn renumber(
             }
             None => false,
         });
+        // (Owner lists are sorted; an edit may list the obstacles in another order.)
+        list.sort_unstable();
     }
 }
 
-/// Whether two obstacle meshes are the same.
-/// The cells of `mesh` whose box meets `zone`, ascending, found by flooding across faces from
-/// the cells of `seeds` whose box meets it (the cells that meet a box are face-connected, and
-/// their boxes meet it); `None` if no seed's box meets it.
+/// The cells of `mesh` whose box meets `zone`, ascending (a superset of the cells that meet
+/// the zone, which are face-connected), found by flooding across faces, through cells whose
+/// box meets it, from the cells of `seeds` that surely meet the zone: those with a vertex
+/// inside it or holding its centre. `None` if no seed surely meets it.
 fn cells_meeting(mesh: &CellMesh, seeds: &[u32], zone: &Zone) -> Option<Vec<u32>> {
     let meets = |c: u32| box_meets(mesh, c, zone);
+    let centre: [f64; 3] = std::array::from_fn(|k| 0.5 * (zone.lo[k] + zone.hi[k]));
+    let surely = |c: u32| {
+        let corners = mesh.cells[c as usize].map(|v| mesh.points[v as usize]);
+        corners.iter().any(|p| zone.contains(p)) || holds(&corners, &centre)
+    };
     let mut seen = vec![false; mesh.cells.len()];
-    let mut stack: Vec<u32> = seeds.iter().copied().filter(|&c| meets(c)).collect();
+    let mut stack: Vec<u32> = seeds.iter().copied().filter(|&c| surely(c)).collect();
     if stack.is_empty() {
         return None;
     }
@@ -1193,6 +1200,29 @@ fn mark_again(
     flipped
 }
 
+/// Whether tetrahedron `t` holds `p` (by floating-point orientation signs, inclusive: a
+/// point the rounding puts on its boundary counts).
+fn holds(t: &[[f64; 3]; 4], p: &[f64; 3]) -> bool {
+    let orient = |a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3]| {
+        let u: [f64; 3] = std::array::from_fn(|k| b[k] - a[k]);
+        let v: [f64; 3] = std::array::from_fn(|k| c[k] - a[k]);
+        let w: [f64; 3] = std::array::from_fn(|k| d[k] - a[k]);
+        u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0])
+            + u[2] * (v[0] * w[1] - v[1] * w[0])
+    };
+    let [a, b, c, d] = t;
+    let sign = orient(a, b, c, d).signum();
+    [
+        orient(p, b, c, d),
+        orient(a, p, c, d),
+        orient(a, b, p, d),
+        orient(a, b, c, p),
+    ]
+    .iter()
+    .all(|&x| x * sign >= 0.0)
+}
+
+/// Whether two obstacle meshes are the same.
 fn same_mesh(a: &Mesh, b: &Mesh) -> bool {
     a.vertices == b.vertices && a.triangles == b.triangles && a.shape == b.shape
 }

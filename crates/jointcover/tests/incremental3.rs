@@ -217,6 +217,37 @@ fn edits_of_a_room_with_pillars_give_the_rebuilt_cover() {
     }
 }
 
+/// Obstacles listed in another order (their ids permuted) with one of them moved, then a
+/// box touching another one moved along it: each equal to a rebuild (owner lists stay
+/// sorted; regions whose cells stay but whose adjacency set changes are not taken over).
+#[test]
+fn reordered_and_touching_edits_give_the_rebuilt_cover() {
+    let mut room = Room {
+        size: [5.0, 4.0, 3.0],
+        walls: "split",
+        boxes: vec![
+            ("a".into(), [0.5, 0.5, 0.0], [1.5, 1.5, 1.0]),
+            ("b".into(), [1.5, 0.5, 0.0], [2.5, 1.2, 0.8]),
+            ("c".into(), [3.0, 2.0, 0.5], [4.0, 3.0, 1.5]),
+        ],
+    };
+    let mut inc = IncrementalCover3::new(&room.scene().unwrap(), &options()).unwrap();
+    // "c" (now first) moves; the contact of "a" and "b", far from it, swaps its owners' ids.
+    room.boxes.reverse();
+    room.boxes[0].1[1] += 0.1;
+    room.boxes[0].2[1] += 0.1;
+    let stats = update_and_compare(&mut inc, &room.scene().unwrap(), &options())
+        .unwrap()
+        .expect("the rebuild succeeds");
+    assert!(!stats.changed.is_empty());
+    // "a" (now last) slides along "b", still touching it.
+    room.boxes[2].1[2] += 0.1;
+    room.boxes[2].2[2] += 0.1;
+    update_and_compare(&mut inc, &room.scene().unwrap(), &options())
+        .unwrap()
+        .expect("the rebuild succeeds");
+}
+
 #[test]
 fn an_edit_of_the_room_itself_is_refused_and_changes_nothing() {
     let room = Room {
