@@ -103,16 +103,7 @@ impl Numbering {
         let old_points = mesh.points.len();
 
         // Points that go and come.
-        let mut removed_points: Vec<u32> = e
-            .removed_vertices
-            .iter()
-            .map(|&v| self.point_of_vertex[v as usize])
-            .filter(|&p| p != NONE)
-            .collect();
-        removed_points.sort_unstable();
-        for &v in e.removed_vertices {
-            self.point_of_vertex[v as usize] = NONE;
-        }
+        let removed_points = self.forget_vertices(e.removed_vertices);
         let coordinates = |v: u32| {
             let p = e.cdt.point(v);
             [p[0], p[1], 0.0]
@@ -131,21 +122,12 @@ impl Numbering {
 
         // Cells that go and come (placed among the old cells by coordinates, while the old
         // points are still there).
-        let mut removed_cells = Vec::new();
-        let mut removed_regions = Vec::new();
-        for &t in e.changed {
-            if let Some(c) = self.cell_of_slot.get_mut(t as usize)
-                && *c != NONE
-            {
-                removed_cells.push(*c);
-                let r = cover.region_of[*c as usize];
-                if r != NONE {
-                    removed_regions.push(r);
-                }
-                *c = NONE;
-            }
-        }
-        removed_cells.sort_unstable();
+        let removed_cells = self.forget_slots(e.changed);
+        let mut removed_regions: Vec<u32> = removed_cells
+            .iter()
+            .map(|&c| cover.region_of[c as usize])
+            .filter(|&r| r != NONE)
+            .collect();
         removed_regions.sort_unstable();
         removed_regions.dedup();
         let mut fresh: Vec<NewCell> = e
@@ -191,28 +173,20 @@ impl Numbering {
             inserted.iter().map(|&(_, v)| coordinates(v)).collect(),
             || [0.0; 3],
         );
-        points.splice(
-            &mut self.vertex_of_point,
+        self.splice_vertices(
+            &points,
             inserted.iter().map(|&(_, v)| v).collect(),
-            || NONE,
+            e.cdt.point_count(),
         );
-        self.point_of_vertex.resize(e.cdt.point_count(), NONE);
-        for i in points.first_changed()..points.end_changed() {
-            self.point_of_vertex[self.vertex_of_point[i] as usize] = i as u32;
-        }
         self.update_owners(mesh, &points, old_points, e.owner_changed, |v| {
             e.owners.get(v).map_or(&[][..], |o| o.as_slice())
         });
 
-        self.cell_of_slot.resize(e.cdt.slot_count(), NONE);
-        cells.splice(
-            &mut self.slot_of_cell,
+        self.splice_slots(
+            &cells,
             fresh.iter().map(|f| f.slot).collect(),
-            || NONE,
+            e.cdt.slot_count(),
         );
-        for i in cells.first_changed()..cells.end_changed() {
-            self.cell_of_slot[self.slot_of_cell[i] as usize] = i as u32;
-        }
         let mut new_vertices = Vec::with_capacity(fresh.len());
         let mut new_neighbors = Vec::with_capacity(fresh.len());
         let mut new_kinds = Vec::with_capacity(fresh.len());
@@ -248,6 +222,65 @@ impl Numbering {
         MeshDelta {
             cells,
             removed_regions,
+        }
+    }
+
+    /// The point numbers of the vertices `removed` (sorted), which no longer have one.
+    pub(crate) fn forget_vertices(&mut self, removed: &[u32]) -> Vec<u32> {
+        let mut points: Vec<u32> = removed
+            .iter()
+            .map(|&v| self.point_of_vertex[v as usize])
+            .filter(|&p| p != NONE)
+            .collect();
+        points.sort_unstable();
+        for &v in removed {
+            self.point_of_vertex[v as usize] = NONE;
+        }
+        points
+    }
+
+    /// The cell numbers of the slots `changed` (sorted), which no longer have one.
+    pub(crate) fn forget_slots(&mut self, changed: &[u32]) -> Vec<u32> {
+        let mut cells = Vec::new();
+        for &t in changed {
+            if let Some(c) = self.cell_of_slot.get_mut(t as usize)
+                && *c != NONE
+            {
+                cells.push(*c);
+                *c = NONE;
+            }
+        }
+        cells.sort_unstable();
+        cells
+    }
+
+    /// Follows the points' renumbering: `inserted` are the new points' vertices (in order),
+    /// `vertex_count` the triangulation's vertex id bound.
+    pub(crate) fn splice_vertices(
+        &mut self,
+        points: &Renumbering,
+        inserted: Vec<u32>,
+        vertex_count: usize,
+    ) {
+        points.splice(&mut self.vertex_of_point, inserted, || NONE);
+        self.point_of_vertex.resize(vertex_count, NONE);
+        for i in points.first_changed()..points.end_changed() {
+            self.point_of_vertex[self.vertex_of_point[i] as usize] = i as u32;
+        }
+    }
+
+    /// Follows the cells' renumbering: `inserted` are the new cells' slots (in order),
+    /// `slot_count` the triangulation's slot bound.
+    pub(crate) fn splice_slots(
+        &mut self,
+        cells: &Renumbering,
+        inserted: Vec<u32>,
+        slot_count: usize,
+    ) {
+        self.cell_of_slot.resize(slot_count, NONE);
+        cells.splice(&mut self.slot_of_cell, inserted, || NONE);
+        for i in cells.first_changed()..cells.end_changed() {
+            self.cell_of_slot[self.slot_of_cell[i] as usize] = i as u32;
         }
     }
 

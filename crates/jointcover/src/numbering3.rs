@@ -55,16 +55,7 @@ impl Numbering {
         let coordinates = e.mesh.points();
 
         // Points that go and come.
-        let mut removed_points: Vec<u32> = e
-            .removed_vertices
-            .iter()
-            .map(|&v| self.point_of_vertex[v as usize])
-            .filter(|&p| p != NONE)
-            .collect();
-        removed_points.sort_unstable();
-        for &v in e.removed_vertices {
-            self.point_of_vertex[v as usize] = NONE;
-        }
+        let removed_points = self.forget_vertices(e.removed_vertices);
         let mut inserted: Vec<((u64, u64, u64), u32)> = e
             .inserted_vertices
             .iter()
@@ -79,16 +70,7 @@ impl Numbering {
 
         // Cells that go and come (placed among the old cells by coordinates, while the old
         // points are still there).
-        let mut removed_cells = Vec::new();
-        for &t in e.changed {
-            if let Some(c) = self.cell_of_slot.get_mut(t as usize)
-                && *c != NONE
-            {
-                removed_cells.push(*c);
-                *c = NONE;
-            }
-        }
-        removed_cells.sort_unstable();
+        let removed_cells = self.forget_slots(e.changed);
         let mut fresh: Vec<NewCell> = e
             .changed
             .iter()
@@ -133,28 +115,20 @@ impl Numbering {
                 .collect(),
             || [0.0; 3],
         );
-        points.splice(
-            &mut self.vertex_of_point,
+        self.splice_vertices(
+            &points,
             inserted.iter().map(|&(_, v)| v).collect(),
-            || NONE,
+            coordinates.len(),
         );
-        self.point_of_vertex.resize(coordinates.len(), NONE);
-        for i in points.first_changed()..points.end_changed() {
-            self.point_of_vertex[self.vertex_of_point[i] as usize] = i as u32;
-        }
         self.update_owners(mesh, &points, old_points, e.owner_changed, |v| {
             e.owners.get(v).map_or(&[][..], |o| o.as_slice())
         });
 
-        self.cell_of_slot.resize(e.mesh.id_bound() as usize, NONE);
-        cells.splice(
-            &mut self.slot_of_cell,
+        self.splice_slots(
+            &cells,
             fresh.iter().map(|f| f.slot).collect(),
-            || NONE,
+            e.mesh.id_bound() as usize,
         );
-        for i in cells.first_changed()..cells.end_changed() {
-            self.cell_of_slot[self.slot_of_cell[i] as usize] = i as u32;
-        }
         let built: Vec<([u32; 4], [u32; 4], CellKind)> = fresh
             .par_iter()
             .map(|f| {
