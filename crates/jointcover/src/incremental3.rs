@@ -1200,23 +1200,16 @@ fn mark_again(
     flipped
 }
 
-/// Whether tetrahedron `t` holds `p` (by floating-point orientation signs, inclusive: a
-/// point the rounding puts on its boundary counts).
+/// Whether tetrahedron `t` holds `p` (its boundary included).
 fn holds(t: &[[f64; 3]; 4], p: &[f64; 3]) -> bool {
-    let orient = |a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3]| {
-        let u: [f64; 3] = std::array::from_fn(|k| b[k] - a[k]);
-        let v: [f64; 3] = std::array::from_fn(|k| c[k] - a[k]);
-        let w: [f64; 3] = std::array::from_fn(|k| d[k] - a[k]);
-        u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0])
-            + u[2] * (v[0] * w[1] - v[1] * w[0])
-    };
+    use finer_triangulate::predicates::orient3d;
     let [a, b, c, d] = t;
-    let sign = orient(a, b, c, d).signum();
+    let sign = orient3d(a, b, c, d).signum();
     [
-        orient(p, b, c, d),
-        orient(a, p, c, d),
-        orient(a, b, p, d),
-        orient(a, b, c, p),
+        orient3d(p, b, c, d),
+        orient3d(a, p, c, d),
+        orient3d(a, b, p, d),
+        orient3d(a, b, c, p),
     ]
     .iter()
     .all(|&x| x * sign >= 0.0)
