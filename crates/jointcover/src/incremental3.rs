@@ -22,7 +22,7 @@ use std::collections::{BTreeMap, HashMap, HashSet};
 
 use smallvec::SmallVec;
 
-use finer_triangulate::{DelaunayMesh3, Insertion3, NO_NEIGHBOR};
+use finer_triangulate::{DelaunayMesh3, Insertion3, Location3, NO_NEIGHBOR};
 
 use crate::assembly_memo::AssemblyMemo;
 use crate::build3::{
@@ -55,6 +55,11 @@ pub struct UpdateStats3 {
     pub rounds: usize,
     /// Points in the local tetrahedralizations, summed over rounds and attempts.
     pub local_points: usize,
+    /// Times the local tetrahedralization's reach was widened (it was not closed).
+    pub reach_widenings: usize,
+    /// Balls of local tetrahedra that reach beyond the local points' box and were found empty
+    /// of the points outside it.
+    pub balls_beyond_reach: usize,
     /// Whether the update fell back to a full rebuild (after a failed local step).
     pub rebuilt: bool,
     /// Seconds spent in each step, in order.
@@ -74,6 +79,8 @@ impl Default for UpdateStats3 {
             points_inserted: 0,
             rounds: 0,
             local_points: 0,
+            reach_widenings: 0,
+            balls_beyond_reach: 0,
             rebuilt: false,
             phases: Vec::new(),
             replay: [
@@ -132,7 +139,7 @@ pub struct IncrementalCover3 {
 }
 
 /// An axis-aligned box, grown point by point.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 struct Zone {
     lo: [f64; 3],
     hi: [f64; 3],
@@ -438,7 +445,8 @@ impl IncrementalCover3 {
         };
         let mut new_fixes: Vec<Vec<Fix>> = Vec::new();
         let mut rounds = 0;
-        let mut local = Local::new(4.0 * h);
+        // The first reach: what the old tetrahedralization needs around the zone.
+        let mut local = Local::new(4.0 * h, &zone, reach_needed(&self.mesh, &zone));
         let mut finished = false;
         // (Round MAX_ROUNDS only asks: a rebuild that ran out of rounds is finished if its
         // last round's tetrahedra ask for nothing new.)
@@ -800,23 +808,41 @@ impl IncrementalCover3 {
             lap(&mut stats.replay[1]);
         }
         loop {
-            let reach = clamp(zone.grown(local.margin), spatial);
+            let reach = clamp(local.around(zone), spatial);
             let whole =
                 (0..3).all(|k| reach.lo[k] <= bounds.min[k] && reach.hi[k] >= bounds.max[k]);
             let covered = local.mesh.is_some()
                 && (0..3)
                     .all(|k| local.reach.lo[k] <= reach.lo[k] && local.reach.hi[k] >= reach.hi[k]);
-            if !covered {
-                // (Re)build on the wider reach.
+            if !covered && local.mesh.is_some() {
+                // Wider: the points between the old reach and the new one, in Hilbert order.
+                let wider = Zone {
+                    lo: std::array::from_fn(|k| reach.lo[k].min(local.reach.lo[k])),
+                    hi: std::array::from_fn(|k| reach.hi[k].max(local.reach.hi[k])),
+                };
+                let shell: Vec<&PointInfo> = self
+                    .gather(next, &wider, round, false)
+                    .into_iter()
+                    .filter(|i| !local.present.contains(&key(&i.p)))
+                    .collect();
+                stats.local_points += shell.len();
+                lap(&mut stats.replay[0]);
+                for info in hilbert_sorted(shell) {
+                    local.insert(info, self.owners_for(info, spatial, owner_zone, tol))?;
+                }
+                local.reach = wider;
+                lap(&mut stats.replay[1]);
+            } else if !covered {
+                // The first build.
                 let all = self.gather(next, &reach, round, false);
                 stats.local_points += all.len();
                 let pts: Vec<[f64; 3]> = all.iter().map(|i| i.p).collect();
                 lap(&mut stats.replay[0]);
-                let built = DelaunayMesh3::new(&pts);
-                match built {
+                match DelaunayMesh3::new(&pts) {
                     Ok(m) => {
                         local.mesh = Some(m);
                         local.balls.clear();
+                        local.checked = None;
                         local.reach = reach;
                         local.round_of = all.iter().map(|i| i.round).collect();
                         local.present = all.iter().map(|i| key(&i.p)).collect();
@@ -828,14 +854,20 @@ impl IncrementalCover3 {
                     Err(e) if whole => return Err(CoverError::from(e).into()),
                     Err(_) => {
                         lap(&mut stats.replay[1]);
-                        local.margin *= 2.0;
+                        local.grow();
+                        stats.reach_widenings += 1;
                         continue;
                     }
                 }
                 lap(&mut stats.replay[1]);
+            } else if local.checked == Some(*zone) {
+                // Nothing new since the last check of this zone: the tetrahedra whose balls
+                // meet it are the same, and none has a vertex of this round.
+                return Ok(Vec::new());
             }
             let Some(mesh) = local.mesh.as_ref() else {
-                local.margin *= 2.0;
+                local.grow();
+                stats.reach_widenings += 1;
                 continue;
             };
             let reach = local.reach;
@@ -873,6 +905,20 @@ impl IncrementalCover3 {
                         || f.iter().all(|p| p[k] == bounds.max[k])
                 })
             };
+            // A local tetrahedron is one of the new `DT(P_round)` if its ball (rounding
+            // included) holds no point of `P_round` beyond the reach: all points in it are
+            // local then.
+            let mut beyond = 0;
+            let mut global = |ball: &Ball| {
+                if ball.inside(&check_lo, &check_hi) {
+                    true
+                } else if self.grid.misses(ball, &reach, round) {
+                    beyond += 1;
+                    true
+                } else {
+                    false
+                }
+            };
             let mut closed = true;
             let mut affected: Vec<[u32; 4]> = Vec::new();
             if !whole {
@@ -896,7 +942,7 @@ impl IncrementalCover3 {
                         continue;
                     }
                     if !whole {
-                        if !ball.inside(&check_lo, &check_hi) {
+                        if !global(&ball) {
                             closed = false;
                             break;
                         }
@@ -905,8 +951,7 @@ impl IncrementalCover3 {
                             let ok = if n == NO_NEIGHBOR {
                                 on_room_boundary(facet(&v, k).map(|i| pts[i as usize]))
                             } else {
-                                mesh.tetrahedron(n)
-                                    .is_some_and(|w| ball_of(n, &w).inside(&check_lo, &check_hi))
+                                mesh.tetrahedron(n).is_some_and(|w| global(&ball_of(n, &w)))
                             };
                             if !ok {
                                 closed = false;
@@ -923,11 +968,14 @@ impl IncrementalCover3 {
                 }
             }
             local.balls = balls;
+            stats.balls_beyond_reach += beyond;
             lap(&mut stats.replay[2]);
             if !closed {
-                local.margin *= 2.0;
+                local.grow();
+                stats.reach_widenings += 1;
                 continue;
             }
+            local.checked = Some(*zone);
             let fixes = fixes_of(spatial, features, pts, &local.owners, &affected);
             lap(&mut stats.replay[3]);
             return Ok(fixes);
@@ -941,13 +989,16 @@ struct Local {
     mesh: Option<DelaunayMesh3>,
     /// The box its points were gathered from.
     reach: Zone,
-    /// How far the reach extends beyond the zone.
-    margin: f64,
+    /// How far the reach extends beyond the zone, below and above on each axis.
+    below: [f64; 3],
+    above: [f64; 3],
     /// Round and owners of each local vertex.
     round_of: Vec<u32>,
     owners: Vec<Vec<ObstacleId>>,
     /// Keys of the local vertices.
     present: HashSet<[u64; 3]>,
+    /// The zone the last closure check passed for, while no point came since.
+    checked: Option<Zone>,
     /// The circumscribed ball of each local tetrahedron id, with the vertices it was
     /// computed for (checked on use: ids are reused as the mesh changes).
     balls: Vec<Option<([u32; 4], Ball)>>,
@@ -1016,6 +1067,48 @@ impl PointGrid {
         (i * self.dims[1] + j) * self.dims[2] + k
     }
 
+    /// Whether no point of rounds up to `round` outside `reach` lies in `ball` (its sphere
+    /// included).
+    fn misses(&self, ball: &Ball, reach: &Zone, round: u32) -> bool {
+        if !ball.radius.is_finite() {
+            return false;
+        }
+        let r2 = ball.radius * ball.radius;
+        let lo = ball.center.map(|x| x - ball.radius);
+        let hi = ball.center.map(|x| x + ball.radius);
+        let (a, b) = (self.index(&lo), self.index(&hi));
+        for i in a[0]..=b[0] {
+            for j in a[1]..=b[1] {
+                for k in a[2]..=b[2] {
+                    // The bucket's box, padded against rounding in `index`.
+                    let corner = [i, j, k];
+                    let pad = 1e-6 * self.cell;
+                    let blo: [f64; 3] =
+                        std::array::from_fn(|d| self.lo[d] + corner[d] as f64 * self.cell - pad);
+                    let bhi: [f64; 3] = std::array::from_fn(|d| blo[d] + self.cell + 2.0 * pad);
+                    // (Boundary buckets hold the points beyond the grid too.)
+                    let edge = (0..3).any(|d| corner[d] == 0 || corner[d] + 1 == self.dims[d]);
+                    if !edge
+                        && ((0..3).all(|d| blo[d] >= reach.lo[d] && bhi[d] <= reach.hi[d])
+                            || !ball.meets(&blo, &bhi))
+                    {
+                        continue;
+                    }
+                    let bucket = &self.buckets[(i * self.dims[1] + j) * self.dims[2] + k];
+                    for (p, r, _) in bucket {
+                        if *r <= round
+                            && !reach.contains(p)
+                            && (0..3).map(|d| (p[d] - ball.center[d]).powi(2)).sum::<f64>() <= r2
+                        {
+                            return false;
+                        }
+                    }
+                }
+            }
+        }
+        true
+    }
+
     /// Keys of the points inside `zone` whose round `rounds` accepts.
     fn within(&self, zone: &Zone, rounds: impl Fn(u32) -> bool) -> Vec<&[u64; 3]> {
         let (a, b) = (self.index(&zone.lo), self.index(&zone.hi));
@@ -1037,15 +1130,34 @@ impl PointGrid {
 }
 
 impl Local {
-    fn new(margin: f64) -> Self {
+    /// Starts with a reach of at least `margin` beyond `zone`, holding `wanted`.
+    fn new(margin: f64, zone: &Zone, wanted: Zone) -> Self {
+        let beyond = |d: f64| if d.is_finite() { d.max(margin) } else { margin };
         Local {
             mesh: None,
             reach: Zone::empty(),
-            margin,
+            below: std::array::from_fn(|k| beyond(zone.lo[k] - wanted.lo[k])),
+            above: std::array::from_fn(|k| beyond(wanted.hi[k] - zone.hi[k])),
             round_of: Vec::new(),
             owners: Vec::new(),
             present: HashSet::new(),
+            checked: None,
             balls: Vec::new(),
+        }
+    }
+
+    /// The reach around `zone` (before clamping to the room).
+    fn around(&self, zone: &Zone) -> Zone {
+        Zone {
+            lo: std::array::from_fn(|k| zone.lo[k] - self.below[k]),
+            hi: std::array::from_fn(|k| zone.hi[k] + self.above[k]),
+        }
+    }
+
+    /// Widens the reach on every side.
+    fn grow(&mut self) {
+        for d in self.below.iter_mut().chain(self.above.iter_mut()) {
+            *d *= GROWTH;
         }
     }
 
@@ -1058,6 +1170,7 @@ impl Local {
             self.round_of.push(info.round);
             self.owners.push(owners);
             self.present.insert(key(&info.p));
+            self.checked = None;
         }
         Ok(())
     }
@@ -1279,6 +1392,79 @@ fn remap_pairs(
         .collect()
 }
 
+/// The box of the vertices of the tetrahedra of `mesh` whose balls meet `zone` and of their
+/// neighbours (empty if the zone is), found by flooding from the tetrahedron that holds the
+/// zone's centre.
+fn reach_needed(mesh: &DelaunayMesh3, zone: &Zone) -> Zone {
+    let mut out = Zone::empty();
+    if zone.is_empty() {
+        return out;
+    }
+    let centre: [f64; 3] = std::array::from_fn(|k| 0.5 * (zone.lo[k] + zone.hi[k]));
+    let start = match mesh.locate(centre, 0) {
+        Location3::Tetrahedron(t)
+        | Location3::Facet { tetrahedron: t, .. }
+        | Location3::Edge { tetrahedron: t, .. }
+        | Location3::Vertex { tetrahedron: t, .. }
+        | Location3::Outside { tetrahedron: t, .. } => t,
+    };
+    let pts = mesh.points();
+    let mut seen = HashSet::new();
+    let mut stack = vec![start];
+    seen.insert(start);
+    while let Some(t) = stack.pop() {
+        let Some(v) = mesh.tetrahedron(t) else {
+            continue;
+        };
+        if !zone.meets(&Ball::around(&v.map(|i| pts[i as usize]))) {
+            continue;
+        }
+        for n in mesh.neighbors(t).unwrap_or([NO_NEIGHBOR; 4]) {
+            if let Some(w) = mesh.tetrahedron(n) {
+                for i in w {
+                    out.add(&pts[i as usize]);
+                }
+                if seen.insert(n) {
+                    stack.push(n);
+                }
+            }
+        }
+        for i in v {
+            out.add(&pts[i as usize]);
+        }
+    }
+    out
+}
+
+/// How much the local reach's margin grows when the local tetrahedralization is not closed.
+const GROWTH: f64 = 1.25;
+
+/// `points` along a Hilbert curve through their box, so that each insertion starts its walk
+/// next to the one before.
+fn hilbert_sorted(points: Vec<&PointInfo>) -> Vec<&PointInfo> {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for i in &points {
+        for k in 0..3 {
+            lo[k] = lo[k].min(i.p[k]);
+            hi[k] = hi[k].max(i.p[k]);
+        }
+    }
+    let cells = f64::from(1u32 << 10);
+    let mut keyed: Vec<(u64, &PointInfo)> = points
+        .into_iter()
+        .map(|i| {
+            let c: [u32; 3] = std::array::from_fn(|k| {
+                let t = (i.p[k] - lo[k]) / (hi[k] - lo[k]).max(f64::MIN_POSITIVE);
+                (t * cells).clamp(0.0, cells - 1.0) as u32
+            });
+            (finer_triangulate::order::hilbert_3d(c), i)
+        })
+        .collect();
+    keyed.sort_by(|a, b| a.0.cmp(&b.0).then(coordinate_order(&a.1.p, &b.1.p)));
+    keyed.into_iter().map(|(_, i)| i).collect()
+}
+
 /// The facet of tetrahedron `v` opposite its vertex `k`.
 fn facet(v: &[u32; 4], k: usize) -> [u32; 3] {
     std::array::from_fn(|i| v[if i < k { i } else { i + 1 }])
@@ -1353,4 +1539,105 @@ fn same_room(
         ));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Points of a few rounds, scattered and on the faces of a cube (like samples on a box),
+    /// from a small linear congruential generator.
+    fn points(seed: u64) -> HashMap<[u64; 3], PointInfo> {
+        let mut state = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut out = HashMap::new();
+        for i in 0..400 {
+            let mut p = [next(), next(), next()];
+            if i % 2 == 0 {
+                // On a face of the cube 0.3..0.6.
+                let axis = i / 2 % 3;
+                p = p.map(|x| 0.3 + 0.3 * x);
+                p[axis] = if i % 4 == 0 { 0.3 } else { 0.6 };
+            }
+            let info = PointInfo {
+                p,
+                vertex: i as u32,
+                round: (i % 5 == 0) as u32,
+                on: None,
+                origins: SmallVec::new(),
+                crossings: SmallVec::new(),
+            };
+            out.insert(key(&p), info);
+        }
+        out
+    }
+
+    /// The tetrahedra of a tetrahedralization as sorted coordinate keys.
+    fn tetrahedra(mesh: &DelaunayMesh3) -> HashSet<[[u64; 3]; 4]> {
+        mesh.tetrahedra()
+            .map(|(_, v)| {
+                let mut k = v.map(|i| key(&mesh.points()[i as usize]));
+                k.sort_unstable();
+                k
+            })
+            .collect()
+    }
+
+    /// A local tetrahedron whose ball the grid finds empty of the points outside the reach
+    /// (the closure check's test for balls that stick out) is a tetrahedron of the
+    /// tetrahedralization of all points: the replay may take its fix as the rebuild's.
+    #[test]
+    fn a_ball_empty_of_the_points_beyond_the_reach_is_a_global_tetrahedron() {
+        let mut accepted_beyond = 0;
+        let mut refused = 0;
+        for seed in 0..20u64 {
+            let all = points(seed);
+            let grid = PointGrid::new(&all, [0.0; 3], [1.0; 3]);
+            let lo = 0.1 + 0.02 * (seed % 5) as f64;
+            let reach = Zone {
+                lo: [lo, 0.2, 0.15],
+                hi: [0.75, 0.7 + 0.01 * seed as f64, 0.8],
+            };
+            for round in 0..2 {
+                let sorted = |keep: &dyn Fn(&PointInfo) -> bool| {
+                    let mut p: Vec<[f64; 3]> =
+                        all.values().filter(|i| keep(i)).map(|i| i.p).collect();
+                    p.sort_by(coordinate_order);
+                    p
+                };
+                let global = DelaunayMesh3::new(&sorted(&|i| i.round <= round)).unwrap();
+                let local =
+                    DelaunayMesh3::new(&sorted(&|i| i.round <= round && reach.contains(&i.p)))
+                        .unwrap();
+                let global = tetrahedra(&global);
+                for (_, v) in local.tetrahedra() {
+                    let q = v.map(|i| local.points()[i as usize]);
+                    let ball = Ball::around(&q);
+                    if ball.inside(&reach.lo, &reach.hi) {
+                        continue;
+                    }
+                    if grid.misses(&ball, &reach, round) {
+                        accepted_beyond += 1;
+                        let mut k = q.map(|p| key(&p));
+                        k.sort_unstable();
+                        assert!(global.contains(&k), "seed {seed}, round {round}: {q:?}");
+                    } else {
+                        refused += 1;
+                    }
+                }
+            }
+        }
+        // Both answers were given.
+        assert!(
+            accepted_beyond > 0 && refused > 0,
+            "{accepted_beyond} {refused}"
+        );
+    }
 }

@@ -180,7 +180,9 @@ proptest! {
 
 /// Two pillars and a platform: a move that changes how the platform's sheet meets a pillar,
 /// then a removal (renumbering the walls) and an addition, each equal to a rebuild; a move
-/// replays only a small part of the refinement.
+/// replays only a small part of the refinement. The move's local tetrahedralization has to be
+/// widened, and takes balls that reach beyond its points as empty of the points outside: both
+/// ways it extends are compared with a rebuild here.
 #[test]
 fn edits_of_a_room_with_pillars_give_the_rebuilt_cover() {
     let mut room = Room {
@@ -207,6 +209,10 @@ fn edits_of_a_room_with_pillars_give_the_rebuilt_cover() {
             .expect("the rebuild succeeds");
         if serial == 0 {
             assert_eq!(stats.changed, vec![ObstacleId(3)]);
+            assert!(
+                stats.reach_widenings > 0 && stats.balls_beyond_reach > 0,
+                "{stats:?}"
+            );
             assert!(
                 stats.points_removed + stats.points_inserted < total / 2,
                 "a move changed {} + {} of {total} points",
