@@ -30,8 +30,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     Ok(())
 }
 
-/// `3dmove`: one box of the 1,000-box scene moved and back, each update's steps timed.
+/// `3dmove [N]`: one box of the 1,000-box scene moved and back, N updates in all (3 by
+/// default), each update's steps timed.
 fn move_3d() -> Result<(), Box<dyn std::error::Error>> {
+    let moves: usize = match std::env::args().nth(2) {
+        Some(n) => n.parse()?,
+        None => 3,
+    };
     use finer_jointcover::scene::Scene;
     let original = Scene::from_json_str(&common::boxes_3d(10), None)?;
     let moved = Scene::from_json_str(
@@ -41,7 +46,7 @@ fn move_3d() -> Result<(), Box<dyn std::error::Error>> {
     let t = std::time::Instant::now();
     let mut inc = finer_jointcover::IncrementalCover3::new(&original, &Default::default())?;
     println!("built in {:.3}s", t.elapsed().as_secs_f64());
-    for target in [&moved, &original, &moved] {
+    for target in [&moved, &original].into_iter().cycle().take(moves) {
         let t = std::time::Instant::now();
         inc.update(target)?;
         let s = inc.last_update();

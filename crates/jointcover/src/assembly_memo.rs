@@ -49,6 +49,11 @@ pub(crate) struct AssemblyMemo {
     edge_cycles: Vec<([u32; 2], Vec<Crossing>)>,
     /// Points on a changed cell since the last assembly.
     dirty_point: Vec<bool>,
+    /// The new and changed cells since the last assembly (their vertices are the dirty
+    /// points).
+    dirty_cells: Vec<u32>,
+    /// The new cells since the last assembly.
+    new_cells: Vec<u32>,
 }
 
 /// The portals of an assembly, and each old portal's new id ([`NONE`]: found again).
@@ -96,6 +101,17 @@ impl AssemblyMemo {
                 self.dirty_point[p as usize] = true;
             }
         }
+        let follow = |list: &mut Vec<u32>| {
+            list.retain_mut(|c| {
+                *c = cells.apply(*c);
+                *c != NONE
+            })
+        };
+        follow(&mut self.dirty_cells);
+        follow(&mut self.new_cells);
+        self.dirty_cells
+            .extend(cells.inserted_at.iter().chain(changed).copied());
+        self.new_cells.extend(cells.inserted_at.iter().copied());
         cells.splice(
             &mut self.region_of,
             vec![NONE; cells.inserted_at.len()],
@@ -160,10 +176,7 @@ impl AssemblyMemo {
             }
         }
         let unchanged = |r: u32| old_of[r as usize] != NONE;
-        let dirty_face = |&(c, k): &(u32, u8)| {
-            let (f, _) = mesh.face_array(c, k as usize);
-            f.iter().any(|&p| self.dirty_point[p as usize])
-        };
+        let dirty_portal = self.portals_at_dirty_points(mesh);
 
         // Old portals between unchanged regions: kept, unless a face of their pair is dirty.
         let mut faces: Vec<((u32, u32), (u32, u8))> = Vec::new();
@@ -176,7 +189,7 @@ impl AssemblyMemo {
             let end = start + group.len();
             let [a, b] = group[0].regions.map(|r| new_of[r.0 as usize]);
             if a != NONE && b != NONE {
-                if group.iter().any(|p| p.faces.iter().any(dirty_face)) {
+                if dirty_portal[start..end].iter().any(|&d| d) {
                     for p in group {
                         faces.extend(p.faces.iter().map(|&f| ((a, b), f)));
                     }
@@ -187,10 +200,13 @@ impl AssemblyMemo {
             start = end;
         }
         let mut kept: Vec<(Portal, u32)> = Vec::new();
+        let mut dropped_faces: Vec<(u32, u8)> = Vec::new();
         for (i, (mut p, k)) in old_portals.into_iter().zip(keep).enumerate() {
             if let Some([a, b]) = k {
                 p.regions = [RegionId(a), RegionId(b)];
                 kept.push((p, i as u32));
+            } else {
+                dropped_faces.extend(p.faces);
             }
         }
         // Faces of changed regions' cells, each once (from the smaller region's side when
@@ -239,17 +255,39 @@ impl AssemblyMemo {
         }
         // The old faces' portals renumbered (gone where their portal was not kept), then the
         // faces of the portals found again.
+        // (Every old entry is on a face of its portal, or on a kept cell's face toward a new
+        // cell when the portal's face was listed from a cell that went.)
         let mut face_portal = std::mem::take(&mut self.face_portal);
-        for x in face_portal.as_flattened_mut() {
-            if *x != NONE {
-                *x = old_to_new.get(*x as usize).copied().unwrap_or(NONE);
+        for &x in &self.new_cells {
+            for &nb in &mesh.neighbors[x as usize] {
+                if nb != NONE {
+                    face_portal[nb as usize][mesh.back_index(nb, x)] = NONE;
+                }
+            }
+        }
+        let mut set_both = |(c, k): (u32, u8), portal: u32| {
+            if c == NONE {
+                return;
+            }
+            face_portal[c as usize][k as usize] = portal;
+            let nb = mesh.neighbors[c as usize][k as usize];
+            if nb != NONE {
+                face_portal[nb as usize][mesh.back_index(nb, c)] = portal;
+            }
+        };
+        for &f in &dropped_faces {
+            set_both(f, NONE);
+        }
+        for (i, &now) in old_to_new.iter().enumerate() {
+            if now != NONE && now != i as u32 {
+                for &f in &out[now as usize].faces {
+                    set_both(f, now);
+                }
             }
         }
         for &i in &fresh {
-            for &(c, k) in &out[i as usize].faces {
-                face_portal[c as usize][k as usize] = i;
-                let nb = mesh.neighbors[c as usize][k as usize];
-                face_portal[nb as usize][mesh.back_index(nb, c)] = i;
+            for &f in &out[i as usize].faces {
+                set_both(f, i);
             }
         }
         Some(RememberedPortals {
@@ -258,6 +296,43 @@ impl AssemblyMemo {
             old_to_new,
             fresh,
         })
+    }
+
+    /// Which old portals (by id) have a face with a dirty point: found from the stars of the
+    /// dirty points (the cells around a point are face-connected through faces holding it),
+    /// reading the old portal ids still in `face_portal`.
+    fn portals_at_dirty_points(&self, mesh: &CellMesh) -> Vec<bool> {
+        let mut dirty = vec![false; self.portals.len()];
+        let mut done = vec![false; mesh.points.len()];
+        let mut star: Vec<u32> = Vec::new();
+        for &x in &self.dirty_cells {
+            for &p in &mesh.cells[x as usize] {
+                if std::mem::replace(&mut done[p as usize], true) {
+                    continue;
+                }
+                star.clear();
+                star.push(x);
+                let mut next = 0;
+                while next < star.len() {
+                    let y = star[next];
+                    next += 1;
+                    for (k, &v) in mesh.cells[y as usize].iter().enumerate() {
+                        if v == p {
+                            continue;
+                        }
+                        let portal = self.face_portal[y as usize][k];
+                        if portal != NONE {
+                            dirty[portal as usize] = true;
+                        }
+                        let nb = mesh.neighbors[y as usize][k];
+                        if nb != NONE && !star.contains(&nb) {
+                            star.push(nb);
+                        }
+                    }
+                }
+            }
+        }
+        dirty
     }
 
     /// `S_W`'s 2-cells, by edge, for portals found by [`AssemblyMemo::portals`].
@@ -322,5 +397,7 @@ impl AssemblyMemo {
         self.face_portal = Vec::new();
         self.edge_cycles = edge_cycles;
         self.dirty_point = vec![false; point_count];
+        self.dirty_cells = Vec::new();
+        self.new_cells = Vec::new();
     }
 }
