@@ -539,13 +539,17 @@ impl IncrementalCover3 {
             }
             .into());
         }
-        // Old refinement points of rounds the new refinement did not reach.
-        let mut late: Vec<[u64; 3]> = self
-            .points
-            .iter()
-            .filter(|(k, i)| i.round as usize > rounds && !next.contains_key(*k))
-            .map(|(k, _)| *k)
-            .collect();
+        // Old refinement points of rounds the new refinement did not reach (none if it went
+        // as far: no point's round is above its refinement's rounds).
+        let mut late: Vec<[u64; 3]> = if self.rounds > rounds {
+            self.points
+                .iter()
+                .filter(|(k, i)| i.round as usize > rounds && !next.contains_key(*k))
+                .map(|(k, _)| *k)
+                .collect()
+        } else {
+            Vec::new()
+        };
         late.sort_unstable();
         for k in late {
             next.insert(k, None);
