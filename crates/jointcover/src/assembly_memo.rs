@@ -150,6 +150,7 @@ impl AssemblyMemo {
         const MIXED: u32 = NONE - 1;
         let mut old_of = vec![NONE; region_count];
         let mut count = vec![0usize; region_count];
+        let mut first_cell = vec![NONE; region_count];
         for (c, &r) in region_of.iter().enumerate() {
             if r == NONE {
                 continue;
@@ -158,6 +159,7 @@ impl AssemblyMemo {
             let slot = &mut old_of[r as usize];
             if count[r as usize] == 0 {
                 *slot = o;
+                first_cell[r as usize] = c as u32;
             } else if *slot != o {
                 *slot = MIXED;
             }
@@ -211,10 +213,10 @@ impl AssemblyMemo {
         }
         // Faces of changed regions' cells, each once (from the smaller region's side when
         // both regions changed).
-        for (c, &rc) in region_of.iter().enumerate() {
-            if rc == NONE || unchanged(rc) {
-                continue;
-            }
+        let changed_cells = cells_of_changed(mesh, region_of, &first_cell, &count, &unchanged);
+        for c in changed_cells {
+            let c = c as usize;
+            let rc = region_of[c];
             for (k, &nb) in mesh.neighbors[c].iter().enumerate() {
                 if nb == NONE {
                     continue;
@@ -399,5 +401,85 @@ impl AssemblyMemo {
         self.dirty_point = vec![false; point_count];
         self.dirty_cells = Vec::new();
         self.new_cells = Vec::new();
+    }
+}
+
+/// The cells of the regions `unchanged` refuses, found by flooding each from its first cell
+/// across faces within it (`count` its cells); all free cells in a changed region, by a scan,
+/// if a region is not face-connected.
+fn cells_of_changed(
+    mesh: &CellMesh,
+    region_of: &[u32],
+    first_cell: &[u32],
+    count: &[usize],
+    unchanged: &impl Fn(u32) -> bool,
+) -> Vec<u32> {
+    let mut out: Vec<u32> = Vec::new();
+    let mut seen: std::collections::HashSet<u32> = std::collections::HashSet::new();
+    for (r, &start) in first_cell.iter().enumerate() {
+        if start == NONE || unchanged(r as u32) {
+            continue;
+        }
+        let from = out.len();
+        seen.insert(start);
+        out.push(start);
+        let mut next = from;
+        while next < out.len() {
+            let c = out[next];
+            next += 1;
+            for &nb in &mesh.neighbors[c as usize] {
+                if nb != NONE && region_of[nb as usize] == r as u32 && seen.insert(nb) {
+                    out.push(nb);
+                }
+            }
+        }
+        if out.len() - from != count[r] {
+            return (0..region_of.len() as u32)
+                .filter(|&c| region_of[c as usize] != NONE && !unchanged(region_of[c as usize]))
+                .collect();
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Three cells in a row (0–1 and 1–2 share faces) with regions given per cell.
+    fn row(region_of: &[u32]) -> (CellMesh, Vec<u32>, Vec<usize>) {
+        let mut mesh = CellMesh::empty(3);
+        mesh.cells = vec![[0, 1, 2, 3], [1, 2, 3, 4], [2, 3, 4, 5]];
+        mesh.neighbors = vec![
+            [1, NONE, NONE, NONE],
+            [2, NONE, NONE, 0],
+            [NONE, NONE, NONE, 1],
+        ];
+        let regions = 1 + *region_of.iter().max().unwrap_or(&0) as usize;
+        let mut first = vec![NONE; regions];
+        let mut count = vec![0; regions];
+        for (c, &r) in region_of.iter().enumerate() {
+            if first[r as usize] == NONE {
+                first[r as usize] = c as u32;
+            }
+            count[r as usize] += 1;
+        }
+        (mesh, first, count)
+    }
+
+    #[test]
+    fn the_cells_of_changed_regions_are_found_connected_or_not() {
+        // Face-connected regions: region 0 is cells 0 and 1, found by flooding.
+        let region_of = [0, 0, 1];
+        let (mesh, first, count) = row(&region_of);
+        let mut cells = cells_of_changed(&mesh, &region_of, &first, &count, &|r| r == 1);
+        cells.sort_unstable();
+        assert_eq!(cells, vec![0, 1]);
+        // Region 0 in two pieces (cells 0 and 2): the scan finds both.
+        let region_of = [0, 1, 0];
+        let (mesh, first, count) = row(&region_of);
+        let mut cells = cells_of_changed(&mesh, &region_of, &first, &count, &|r| r == 1);
+        cells.sort_unstable();
+        assert_eq!(cells, vec![0, 2]);
     }
 }

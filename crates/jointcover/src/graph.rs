@@ -202,7 +202,7 @@ impl ObstacleGraph {
         vertices: Vec<ObstacleId>,
         sets: impl IntoIterator<Item = Vec<ObstacleId>>,
     ) -> ObstacleGraph {
-        let mut all: BTreeSet<Vec<ObstacleId>> = sets
+        let all: BTreeSet<Vec<ObstacleId>> = sets
             .into_iter()
             .map(|mut s| {
                 s.sort_unstable();
@@ -211,27 +211,31 @@ impl ObstacleGraph {
             })
             .filter(|s| s.len() >= 2)
             .collect();
-        // Keep only maximal sets: a superset of `s` contains its first element, so only sets
-        // listed under that element need checking.
-        let list: Vec<Vec<ObstacleId>> = all.iter().cloned().collect();
-        let mut by_member: std::collections::BTreeMap<ObstacleId, Vec<usize>> = Default::default();
+        let list: Vec<Vec<ObstacleId>> = all.into_iter().collect();
+        // Keep only maximal sets: a superset of `s` contains each of its elements, so only
+        // sets listed under its rarest element need checking (walls are in many sets).
+        let ids = list.iter().flatten().map(|o| o.0 as usize + 1).max();
+        let mut by_member: Vec<Vec<usize>> = vec![Vec::new(); ids.unwrap_or(0)];
         for (i, s) in list.iter().enumerate() {
             for &x in s {
-                by_member.entry(x).or_default().push(i);
+                by_member[x.0 as usize].push(i);
             }
         }
-        for s in &list {
-            let candidates = by_member.get(&s[0]).map(Vec::as_slice).unwrap_or(&[]);
-            if candidates.iter().any(|&j| {
+        let maximal = |s: &Vec<ObstacleId>| {
+            let candidates = s
+                .iter()
+                .map(|x| &by_member[x.0 as usize])
+                .min_by_key(|l| l.len())
+                .map_or(&[][..], Vec::as_slice);
+            !candidates.iter().any(|&j| {
                 let t = &list[j];
                 t.len() > s.len() && s.iter().all(|x| t.binary_search(x).is_ok())
-            }) {
-                all.remove(s);
-            }
-        }
+            })
+        };
+        let simplices = list.iter().filter(|s| maximal(s)).cloned().collect();
         ObstacleGraph {
             vertices,
-            simplices: all.into_iter().collect(),
+            simplices,
         }
     }
 

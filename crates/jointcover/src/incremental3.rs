@@ -9,9 +9,10 @@
 //! ball misses the *zone* — the edited obstacles' boxes and every point whose membership
 //! changed so far — is a tetrahedron of both the old and the new `DT(P_r)`, new in the same
 //! round in both, and asks for the same point: its recorded fix is kept. The tetrahedra whose
-//! balls meet the zone are found in a Delaunay tetrahedralization of the points near it,
-//! enlarged until the balls of those tetrahedra and of their neighbours lie inside it (then
-//! the local ones are exactly the global ones), and asked again. The new final point set is
+//! balls meet the zone are found in a Delaunay tetrahedralization of the points near it (at
+//! first those the old tetrahedralization's tetrahedra there need), widened until the balls of
+//! those tetrahedra and of their neighbours hold no point left out of it (then the local ones
+//! are exactly the global ones), and asked again. The new final point set is
 //! then exactly a rebuild's; the kept tetrahedralization loses the points that went and gains
 //! the new ones (removed all at once), the cover's mesh follows in the canonical numbering by a
 //! merge (`crate::numbering3`), and the assembly takes over the components, regions, portals
