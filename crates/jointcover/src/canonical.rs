@@ -466,6 +466,22 @@ mod tests {
     }
 
     #[test]
+    fn applying_to_a_list_is_applying_to_each_entry() {
+        // Count grows (two more inserted than removed), shrinks, and stays.
+        for (removed, before) in [
+            (&[4u32][..], &[2u32, 5, 5][..]),
+            (&[1, 2, 6, 7][..], &[3][..]),
+            (&[3][..], &[8][..]),
+        ] {
+            let r = Renumbering::new(12, removed, before);
+            let mut ids: Vec<u32> = (0..12).rev().chain([NONE, 0, 11]).collect();
+            let each: Vec<u32> = ids.iter().map(|&i| r.apply(i)).collect();
+            r.apply_all(&mut ids);
+            assert_eq!(ids, each, "{removed:?} {before:?}");
+        }
+    }
+
+    #[test]
     fn insertion_point_skips_dead_entries() {
         let v = [1, 3, 99, 5, 0, 7];
         let live = |i: usize| v[i] != 99 && v[i] != 0;
