@@ -31,7 +31,7 @@ impl Mesh3 {
         self.remove_vertices(&[v])
     }
 
-    /// Removes the vertices `removed` (distinct) at once: the hole is the union of their
+    /// Removes the vertices `removed` (sorted, distinct) at once: the hole is the union of their
     /// stars, and it is filled with the Delaunay tetrahedralization of the vertices left around
     /// it, restricted to it (for the same reason as for one vertex: the new tetrahedra inside
     /// the hole have their vertices among those and are Delaunay for them, and they tile the
@@ -46,14 +46,12 @@ impl Mesh3 {
         let Some(&v) = removed.first() else {
             return Ok(());
         };
-        let mut sorted_removed = removed.to_vec();
-        sorted_removed.sort_unstable();
-        let is_removed = |x: u32| sorted_removed.binary_search(&x).is_ok();
+        debug_assert!(removed.windows(2).all(|w| w[0] < w[1]));
+        let is_removed = |x: u32| removed.binary_search(&x).is_ok();
         // The hole: the tetrahedra holding a removed vertex (each vertex's star, walked across
         // the facets that hold it); its boundary facets, each seen from outside its hole
         // tetrahedron, with the packed tetrahedron beyond it.
         let mut star: Vec<u32> = Vec::new();
-        let mut in_hole: std::collections::HashSet<u32> = std::collections::HashSet::new();
         for &w in removed {
             let not_a_vertex = Error::NotAVertex { vertex: w };
             let Some(&t0) = self.vt.get(w as usize) else {
@@ -76,7 +74,6 @@ impl Mesh3 {
                     }
                 }
             }
-            in_hole.extend(ring.iter().copied());
             star.extend(ring);
         }
         star.sort_unstable();
@@ -86,7 +83,7 @@ impl Mesh3 {
             let tv = self.tets[t as usize].v();
             let n = self.tets[t as usize].n();
             for k in 0..4 {
-                if !in_hole.contains(&(n[k] >> 2)) {
+                if star.binary_search(&(n[k] >> 2)).is_err() {
                     link_keys.push((canonical_triangle(FACET_OUT[k].map(|x| tv[x])), n[k]));
                 }
             }
