@@ -754,6 +754,24 @@ impl IncrementalCover3 {
         out
     }
 
+    /// The points [`gather`](Self::gather) gives that the local tetrahedralization lacks, in
+    /// Hilbert order (each insertion's walk starts next to the one before).
+    fn missing<'a>(
+        &'a self,
+        local: &Local,
+        next: &'a HashMap<[u64; 3], Option<PointInfo>>,
+        reach: &Zone,
+        round: u32,
+        exactly: bool,
+    ) -> Vec<&'a PointInfo> {
+        let lacking = self
+            .gather(next, reach, round, exactly)
+            .into_iter()
+            .filter(|i| !local.present.contains(&key(&i.p)))
+            .collect();
+        hilbert_sorted(lacking)
+    }
+
     /// The owners of a point of the local tetrahedralization.
     fn owners_for(
         &self,
@@ -799,12 +817,7 @@ impl IncrementalCover3 {
         };
         // This round's new points, into the kept tetrahedralization.
         if local.mesh.is_some() && round > 0 {
-            let reach = local.reach;
-            let fresh: Vec<&PointInfo> = self
-                .gather(next, &reach, round, true)
-                .into_iter()
-                .filter(|i| !local.present.contains(&key(&i.p)))
-                .collect();
+            let fresh = self.missing(local, next, &local.reach, round, true);
             stats.local_points += fresh.len();
             lap(&mut stats.replay[0]);
             for info in fresh {
@@ -825,14 +838,10 @@ impl IncrementalCover3 {
                     lo: std::array::from_fn(|k| reach.lo[k].min(local.reach.lo[k])),
                     hi: std::array::from_fn(|k| reach.hi[k].max(local.reach.hi[k])),
                 };
-                let shell: Vec<&PointInfo> = self
-                    .gather(next, &wider, round, false)
-                    .into_iter()
-                    .filter(|i| !local.present.contains(&key(&i.p)))
-                    .collect();
+                let shell = self.missing(local, next, &wider, round, false);
                 stats.local_points += shell.len();
                 lap(&mut stats.replay[0]);
-                for info in hilbert_sorted(shell) {
+                for info in shell {
                     local.insert(info, self.owners_for(info, spatial, owner_zone, tol))?;
                 }
                 local.reach = wider;
@@ -1444,8 +1453,7 @@ fn reach_needed(mesh: &DelaunayMesh3, zone: &Zone) -> Zone {
 /// How much the local reach's margin grows when the local tetrahedralization is not closed.
 const GROWTH: f64 = 1.25;
 
-/// `points` along a Hilbert curve through their box, so that each insertion starts its walk
-/// next to the one before.
+/// `points` along a Hilbert curve through their box.
 fn hilbert_sorted(points: Vec<&PointInfo>) -> Vec<&PointInfo> {
     let mut lo = [f64::INFINITY; 3];
     let mut hi = [f64::NEG_INFINITY; 3];

@@ -324,27 +324,15 @@ impl FloodMemo {
             .then(|| std::mem::take(component))
     }
 
-    /// The regions remembered for the component `cells` (sorted), if it did not change.
-    fn recall(&self, cells: &[u32]) -> Option<&Component> {
+    /// The component remembered with exactly the cells `cells` (sorted), moved out (each is
+    /// asked for at most once: components are disjoint).
+    fn recall(&mut self, cells: &[u32]) -> Option<Component> {
         let k = *self.component_of.get(*cells.first()? as usize)?;
-        let component = self.components.get(k as usize)?;
+        let component = self.components.get_mut(k as usize)?;
         let same = component.cells.len() == cells.len()
             && cells.iter().all(|&c| self.component_of[c as usize] == k);
-        same.then_some(component)
+        same.then(|| std::mem::take(component))
     }
-}
-
-/// The regions of a remembered component, with set `set`.
-fn regions_with_set(component: &Component, set: u32) -> Vec<RawRegion> {
-    component
-        .regions
-        .iter()
-        .map(|r| RawRegion {
-            set,
-            cells: r.cells.clone(),
-            ..*r
-        })
-        .collect()
 }
 
 /// A remembered component's regions given set `set`, moved out.
@@ -385,8 +373,8 @@ pub(crate) fn flood_regions_remembering(
             (component.cells, with_set(component.regions, set))
         } else {
             let cells = grow(mesh, start, &mut label, id, |c| set_of[c as usize] == set);
-            let regions = match memo.as_deref().and_then(|m| m.recall(&cells)) {
-                Some(component) => regions_with_set(component, set),
+            let regions = match memo.as_deref_mut().and_then(|m| m.recall(&cells)) {
+                Some(component) => with_set(component.regions, set),
                 None => component_regions(mesh, set, cells.clone(), &mut label, &mut next_label),
             };
             (cells, regions)

@@ -240,15 +240,13 @@ fn reordered_and_touching_edits_give_the_rebuilt_cover() {
     let mut inc = IncrementalCover3::new(&room.scene().unwrap(), &options()).unwrap();
     // "c" (now first) moves; the contact of "a" and "b", far from it, swaps its owners' ids.
     room.boxes.reverse();
-    room.boxes[0].1[1] += 0.1;
-    room.boxes[0].2[1] += 0.1;
+    room = apply(&room, &Edit::Move(0.0, [0.0, 0.1, 0.0]), 0).unwrap();
     let stats = update_and_compare(&mut inc, &room.scene().unwrap(), &options())
         .unwrap()
         .expect("the rebuild succeeds");
     assert!(!stats.changed.is_empty());
     // "a" (now last) slides along "b", still touching it.
-    room.boxes[2].1[2] += 0.1;
-    room.boxes[2].2[2] += 0.1;
+    room = apply(&room, &Edit::Move(0.99, [0.0, 0.0, 0.1]), 1).unwrap();
     update_and_compare(&mut inc, &room.scene().unwrap(), &options())
         .unwrap()
         .expect("the rebuild succeeds");
