@@ -261,20 +261,13 @@ impl AssemblyMemo {
         // cell when the portal's face was listed from a cell that went.)
         let mut face_portal = std::mem::take(&mut self.face_portal);
         for &x in &self.new_cells {
-            for &nb in &mesh.neighbors[x as usize] {
-                if nb != NONE {
-                    face_portal[nb as usize][mesh.back_index(nb, x)] = NONE;
-                }
+            for k in 0..4 {
+                mesh.set_on_both_sides(&mut face_portal, x, k, NONE);
             }
         }
         let mut set_both = |(c, k): (u32, u8), portal: u32| {
-            if c == NONE {
-                return;
-            }
-            face_portal[c as usize][k as usize] = portal;
-            let nb = mesh.neighbors[c as usize][k as usize];
-            if nb != NONE {
-                face_portal[nb as usize][mesh.back_index(nb, c)] = portal;
+            if c != NONE {
+                mesh.set_on_both_sides(&mut face_portal, c, k as usize, portal);
             }
         };
         for &f in &dropped_faces {

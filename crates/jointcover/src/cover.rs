@@ -460,10 +460,7 @@ fn find_portals(mesh: &CellMesh, region_of: &[u32]) -> (Vec<Portal>, Vec<[u32; 4
     for (i, p) in portals.iter_mut().enumerate() {
         p.id = PortalId(i as u32);
         for &(c, k) in &p.faces {
-            face_portal[c as usize][k as usize] = i as u32;
-            let nb = mesh.neighbors[c as usize][k as usize];
-            let back = mesh.back_index(nb, c);
-            face_portal[nb as usize][back] = i as u32;
+            mesh.set_on_both_sides(&mut face_portal, c, k as usize, i as u32);
         }
     }
     (portals, face_portal)

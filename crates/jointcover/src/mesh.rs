@@ -205,4 +205,21 @@ impl CellMesh {
             .position(|&x| x == c)
             .unwrap_or(0)
     }
+
+    /// Sets `value` for face `k` of cell `c` in a per-face table, on both of its sides (the
+    /// neighbour's too, if there is one).
+    #[inline]
+    pub(crate) fn set_on_both_sides(
+        &self,
+        per_face: &mut [[u32; 4]],
+        c: u32,
+        k: usize,
+        value: u32,
+    ) {
+        per_face[c as usize][k] = value;
+        let nb = self.neighbors[c as usize][k];
+        if nb != NONE {
+            per_face[nb as usize][self.back_index(nb, c)] = value;
+        }
+    }
 }

@@ -399,13 +399,8 @@ pub(crate) fn reassemble(
     // for the portals whose ids are new.
     let mesh = &cover.mesh;
     let face_portal = &mut cover.face_portal;
-    let mut set_both = |c: u32, k: usize, value: u32| {
-        face_portal[c as usize][k] = value;
-        let nb = mesh.neighbors[c as usize][k];
-        if nb != NONE {
-            face_portal[nb as usize][mesh.back_index(nb, c)] = value;
-        }
-    };
+    let mut set_both =
+        |c: u32, k: usize, value: u32| mesh.set_on_both_sides(face_portal, c, k, value);
     for &(c, k) in &cleared {
         set_both(c, k, NONE);
     }
